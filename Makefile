@@ -1,0 +1,32 @@
+# medialhex: the two quick-start commands (`make demo`, `make test`) and a few helpers.
+# Works on a fresh Debian 12 machine as root: `make` is the only thing it needs first, and
+# scripts/bootstrap.sh installs even that when run through bash.
+BUILD ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+DEMO ?= builtin:box
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMEDIALHEX_BENCH=ON
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/src/app/medialhex medial $(DEMO) -o out/demo
+	@echo "open out/demo/*.vtu in ParaView; report: out/demo/report.json"
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	$(BUILD)/bench/bench_medial
+
+clean:
+	rm -rf $(BUILD) out

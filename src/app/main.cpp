@@ -1,0 +1,96 @@
+// medialhex: block decomposition and hex meshing from direction fields on the medial object.
+// The CLI reads as the list of stages; each subcommand runs the pipeline up to its stage.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "app/pipeline.h"
+#include "core/error.h"
+#include "geometry/builtin_models.h"
+
+namespace {
+
+/// Progress lines on stderr, one per step and every 10 %.
+mhx::Context make_context(bool quiet) {
+  mhx::Context ctx;
+  if (quiet) return ctx;
+  auto last_step = std::make_shared<std::string>();
+  auto last_tenth = std::make_shared<int>(-1);
+  ctx.progress = [last_step, last_tenth](std::string_view step, double f) {
+    const int tenth = static_cast<int>(f * 10);
+    if (step == *last_step && tenth == *last_tenth) return;
+    if (step != *last_step) *last_tenth = -1;
+    if (step == *last_step && tenth <= *last_tenth) return;
+    *last_step = std::string(step);
+    *last_tenth = tenth;
+    std::fprintf(stderr, "[medialhex] %.*s %d%%\n", static_cast<int>(step.size()), step.data(), tenth * 10);
+  };
+  ctx.log = [](std::string_view line) {
+    std::fprintf(stderr, "[medialhex] %.*s\n", static_cast<int>(line.size()), line.data());
+  };
+  return ctx;
+}
+
+void list_models() {
+  for (const auto& m : mhx::geometry::builtin_models()) {
+    std::cout << "builtin:" << m.name << "  " << m.description << "\n";
+    for (const auto& p : m.params) std::cout << "    " << p.key << "=" << p.default_value << "  " << p.help << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"medialhex: hex-meshing block decompositions from direction fields on the medial object"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "medialhex 0.1.0");
+
+  auto* models = app.add_subcommand("models", "list the built-in models and their parameters");
+
+  mhx::app::MedialOptions medial_opts;
+  std::string input, outdir;
+  bool quiet = false;
+  auto* medial = app.add_subcommand("medial", "stages 1-2: boundary model and medial object");
+  medial->add_option("input", input, "STEP/IGES/BREP file or builtin:NAME[:k=v,...]")->required();
+  medial->add_option("-o,--output", outdir, "output folder (replaced whole at the end)")->required();
+  medial->add_option("--spacing", medial_opts.medial.spacing, "boundary sample spacing / diagonal")
+      ->check(CLI::Range(1e-4, 0.5))
+      ->capture_default_str();
+  medial->add_option("--seed", medial_opts.medial.seed, "sampling seed")->capture_default_str();
+  medial->add_option("--check-stride", medial_opts.check_stride, "check every n-th medial point exactly")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  medial->add_flag("-q,--quiet", quiet, "no progress output");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*models) {
+      list_models();
+      return 0;
+    }
+    if (*medial) {
+      const auto ctx = make_context(quiet);
+      const auto report = mhx::app::medial_command(input, outdir, medial_opts, ctx);
+      const auto& m = report["medial"];
+      std::cout << "medial object: " << m["surfaces"] << " surfaces, " << m["edges"] << " edges, " << m["vertices"]
+                << " vertices, " << m["points"] << " points; max radius error " << m["max_radius_error"]
+                << " of the diagonal; " << report["time"]["medial_s"] << " s -> " << outdir << "\n";
+      return 0;
+    }
+  } catch (const mhx::InputError& e) {
+    std::cerr << "medialhex: error: " << e.what() << "\n";
+    return 3;
+  } catch (const mhx::StageError& e) {
+    std::cerr << "medialhex: error: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "medialhex: internal error: " << e.what() << "\n";
+    return 5;
+  }
+  return 0;
+}

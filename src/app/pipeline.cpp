@@ -1,0 +1,93 @@
+#include "app/pipeline.h"
+
+#include <chrono>
+#include <fstream>
+
+#include "core/error.h"
+#include "io/medial_io.h"
+#include "io/output_dir.h"
+#include "medial/validate.h"
+
+namespace mhx::app {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+MedialRun run_medial(const std::string& input, const MedialOptions& options, const Context& ctx) {
+  MedialRun run;
+  nlohmann::json& r = run.report;
+  r["input"] = input;
+  Stopwatch t_load;
+  ctx.report("load", 0);
+  run.solid = geometry::load_solid(input, ctx);
+  r["time"]["load_s"] = t_load.seconds();
+
+  Stopwatch t_boundary;
+  ctx.report("boundary", 0);
+  run.boundary = geometry::build_boundary_model(run.solid, options.boundary);
+  const auto& b = run.boundary;
+  r["time"]["boundary_s"] = t_boundary.seconds();
+  r["boundary"] = {{"faces", b.faces.size()},
+                   {"edges", b.edges.size()},
+                   {"vertices", b.vertices.size()},
+                   {"concave_edges", b.concave_edge_count()},
+                   {"diagonal", b.diagonal},
+                   {"volume", b.volume},
+                   {"area", b.area}};
+
+  geometry::ExactGeometry exact(run.solid, run.boundary);
+  Stopwatch t_medial;
+  run.medial = medial::compute_medial_object(run.boundary, exact, options.medial, ctx);
+  const double medial_s = t_medial.seconds();
+  const auto& m = run.medial;
+  if (!m.degeneracies.empty()) {
+    std::string faces;
+    for (const auto& d : m.degeneracies) faces += (faces.empty() ? "" : ", ") + std::to_string(d.face.value);
+    throw StageError("medial", "degenerate medial object: balls touch face " + faces +
+                                   " along a curve or patch (finite contact, e.g. a cylinder axis, a sphere centre "
+                                   "or a torus circle); such medial objects are not supported yet");
+  }
+  Stopwatch t_check;
+  ctx.report("check", 0);
+  const medial::MedialCheck check = medial::check_medial(m, exact, b.diagonal, options.check_stride);
+  r["medial"] = {{"surfaces", m.surfaces.size()},
+                 {"edges", m.edges.size()},
+                 {"vertices", m.vertices.size()},
+                 {"points", m.points.size()},
+                 {"samples", m.samples},
+                 {"spacing", m.spacing},
+                 {"max_radius_error", check.max_radius_error},
+                 {"max_touch_length_error", check.max_touch_length_error},
+                 {"checked_points", check.checked}};
+  r["time"]["medial_s"] = medial_s;
+  r["time"]["check_s"] = t_check.seconds();
+  return run;
+}
+
+nlohmann::json medial_command(const std::string& input, const std::string& outdir, const MedialOptions& options,
+                              const Context& ctx) {
+  MedialRun run = run_medial(input, options, ctx);
+  try {
+    io::OutputDir out(outdir);
+    ctx.report("write", 0);
+    io::write_medial_files(out.file(""), run.boundary, run.medial);
+    std::ofstream(out.file("report.json")) << run.report.dump(2) << "\n";
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    throw StageError("output", e.what());
+  }
+  return run.report;
+}
+
+}  // namespace mhx::app

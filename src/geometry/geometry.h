@@ -1,0 +1,80 @@
+// Stage 1: read a solid (STEP / IGES / BREP file, or a built-in model) and build its boundary
+// model; exact closest-point queries on the CAD geometry. OpenCASCADE stays inside the .cpp files.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/context.h"
+#include "geometry/boundary_model.h"
+
+namespace mhx::geometry {
+
+struct SolidImpl;
+
+/// \brief One closed, valid solid. Opaque handle (copies share the shape).
+class Solid {
+ public:
+  Solid();
+  explicit Solid(std::shared_ptr<const SolidImpl> impl);
+  const SolidImpl& impl() const { return *impl_; }
+  std::shared_ptr<const SolidImpl> shared() const { return impl_; }
+  std::string name;
+
+ private:
+  std::shared_ptr<const SolidImpl> impl_;
+};
+
+/// \brief Loads `spec`: a path ending in .step/.stp/.iges/.igs/.brep, or `builtin:NAME[:k=v,...]`.
+/// Throws InputError with one line naming the input and the problem.
+Solid load_solid(const std::string& spec, const Context& ctx = {});
+
+struct BoundaryParams {
+  /// Edges whose face normals differ by less than this are smooth (tangent-continuous), degrees.
+  double smooth_angle_deg = 3.0;
+  /// Linear deflection of the triangulation, relative to the bounding-box diagonal.
+  double mesh_deflection = 1e-3;
+  /// Spacing of edge polylines, relative to the diagonal.
+  double edge_spacing = 5e-3;
+};
+
+/// \brief Ids, adjacency, convexity and triangulation of the solid's boundary.
+BoundaryModel build_boundary_model(const Solid& solid, const BoundaryParams& params = {});
+
+/// \brief A closest point on a boundary entity.
+struct Foot {
+  Vec3 point;        ///< the closest point
+  double distance;   ///< |query - point|
+};
+
+struct ExactGeometryImpl;
+
+/// \brief Exact closest-point queries on the CAD geometry of a solid.
+/// Not thread-safe (OpenCASCADE's projectors keep state): one instance per thread.
+class ExactGeometry {
+ public:
+  ExactGeometry(const Solid& solid, const BoundaryModel& model);
+  ~ExactGeometry();
+  ExactGeometry(const ExactGeometry&) = delete;
+  ExactGeometry& operator=(const ExactGeometry&) = delete;
+
+  /// Nearest critical point of the distance to face f's surface that lies inside the trimmed
+  /// face (nullopt if none does). For a point inside the solid whose true closest point on f
+  /// is on f's border, some other entity is at least as close.
+  std::optional<Foot> project_to_face(FaceId f, const Vec3& p) const;
+  /// Nearest point of edge e strictly between its ends (nullopt if the foot is at/over an end).
+  std::optional<Foot> project_to_edge(EdgeId e, const Vec3& p) const;
+  /// Outward unit normal of face f at (the projection of) point p on it.
+  Vec3 face_normal(FaceId f, const Vec3& p) const;
+  /// Distance from p to the whole boundary, by OpenCASCADE's BRepExtrema (slow, exact).
+  double distance_to_boundary(const Vec3& p) const;
+  /// Distance from p to one boundary entity, by BRepExtrema (slow, exact; for validation).
+  double distance_to_entity(EntityRef entity, const Vec3& p) const;
+  /// Whether p is strictly inside the solid (OpenCASCADE's classifier; slow).
+  bool is_inside(const Vec3& p) const;
+
+ private:
+  std::unique_ptr<ExactGeometryImpl> impl_;
+};
+
+}  // namespace mhx::geometry

@@ -1,0 +1,171 @@
+// Reading a solid from STEP / IGES / BREP files or from a built-in spec, with the checks that
+// turn bad input into one clear error line (missing, empty, garbage, no solid, several, zero volume).
+#include <BRepBuilderAPI_MakeSolid.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRepBndLib.hxx>
+#include <Bnd_Box.hxx>
+#include <BRepLib.hxx>
+#include <GProp_GProps.hxx>
+#include <IGESControl_Reader.hxx>
+#include <Interface_Static.hxx>
+#include <STEPControl_Reader.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <ShapeFix_Solid.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
+#include <BRepCheck_Shell.hxx>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "geometry/occ_solid.h"
+
+namespace mhx::geometry {
+
+Solid::Solid() = default;
+Solid::Solid(std::shared_ptr<const SolidImpl> impl) : impl_(std::move(impl)) {}
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+/// Parses "builtin:NAME[:k=v,k=v]".
+TopoDS_Shape load_builtin(const std::string& spec) {
+  std::string rest = spec.substr(std::string("builtin:").size());
+  std::string name = rest, args;
+  if (auto colon = rest.find(':'); colon != std::string::npos) {
+    name = rest.substr(0, colon);
+    args = rest.substr(colon + 1);
+  }
+  std::map<std::string, double> values;
+  size_t pos = 0;
+  while (pos < args.size()) {
+    size_t comma = args.find(',', pos);
+    std::string item = args.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    pos = comma == std::string::npos ? args.size() : comma + 1;
+    if (item.empty()) continue;
+    auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("expected key=value in '" + item + "'");
+    const std::string key = item.substr(0, eq), text = item.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v)) throw InputError("parameter '" + key + "' is not a number: '" + text + "'");
+    values[key] = v;
+  }
+  return make_builtin(name, values);
+}
+
+TopoDS_Shape read_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError("file not found");
+  if (fs::is_directory(path, ec)) throw InputError("is a directory, not a CAD file");
+  if (fs::file_size(path, ec) == 0) throw InputError("file is empty");
+  {
+    std::ifstream probe(path);
+    if (!probe) throw InputError("cannot open file for reading");
+  }
+  const std::string ext = lower(fs::path(path).extension().string());
+  TopoDS_Shape shape;
+  if (ext == ".step" || ext == ".stp") {
+    STEPControl_Reader reader;
+    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) throw InputError("not a readable STEP file");
+    if (reader.TransferRoots() == 0) throw InputError("STEP file holds no transferable shape");
+    shape = reader.OneShape();
+  } else if (ext == ".iges" || ext == ".igs") {
+    IGESControl_Reader reader;
+    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) throw InputError("not a readable IGES file");
+    if (reader.TransferRoots() == 0) throw InputError("IGES file holds no transferable shape");
+    shape = reader.OneShape();
+  } else if (ext == ".brep" || ext == ".brp") {
+    BRep_Builder builder;
+    if (!BRepTools::Read(shape, path.c_str(), builder)) throw InputError("not a readable BREP file");
+  } else {
+    throw InputError("unknown file type '" + ext + "' (expected .step, .stp, .iges, .igs or .brep)");
+  }
+  if (shape.IsNull()) throw InputError("file holds no shape");
+  return shape;
+}
+
+/// Picks the one solid of `shape`, closing a lone closed shell into a solid.
+TopoDS_Solid the_solid(const TopoDS_Shape& shape) {
+  std::vector<TopoDS_Solid> solids;
+  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) solids.push_back(TopoDS::Solid(ex.Current()));
+  if (solids.size() > 1)
+    throw InputError("holds " + std::to_string(solids.size()) + " solids; medialhex takes exactly one");
+  if (solids.size() == 1) return solids[0];
+  std::vector<TopoDS_Shell> shells;
+  for (TopExp_Explorer ex(shape, TopAbs_SHELL); ex.More(); ex.Next()) shells.push_back(TopoDS::Shell(ex.Current()));
+  int faces = 0;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) ++faces;
+  if (shells.size() == 1) {
+    BRepCheck_Shell check(shells[0]);
+    if (check.Closed() == BRepCheck_NoError) {
+      BRepBuilderAPI_MakeSolid make(shells[0]);
+      if (make.IsDone()) return make.Solid();
+    }
+    throw InputError("holds no solid, only an open shell of " + std::to_string(faces) + " faces");
+  }
+  if (faces > 0) throw InputError("holds no solid, only " + std::to_string(faces) + " loose faces");
+  throw InputError("holds no solid");
+}
+
+}  // namespace
+
+Solid load_solid(const std::string& spec, const Context& ctx) {
+  const bool builtin = spec.rfind("builtin:", 0) == 0;
+  try {
+    TopoDS_Shape shape = builtin ? load_builtin(spec) : read_file(spec);
+    TopoDS_Solid solid = the_solid(shape);
+    BRepCheck_Analyzer check(solid);
+    if (!check.IsValid()) {
+      ShapeFix_Solid fix(solid);
+      fix.Perform();
+      TopExp_Explorer ex(fix.Solid(), TopAbs_SOLID);
+      if (!ex.More()) throw InputError("solid is invalid and could not be repaired");
+      solid = TopoDS::Solid(ex.Current());
+      if (!BRepCheck_Analyzer(solid).IsValid()) throw InputError("solid is invalid (BRepCheck) and could not be repaired");
+      ctx.info("repaired an invalid solid with ShapeFix");
+    }
+    Bnd_Box box;
+    BRepBndLib::Add(solid, box);
+    if (box.IsVoid()) throw InputError("solid has no extent");
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    const double diag = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+    if (!(diag > 1e-4)) throw InputError("solid is too small (bounding-box diagonal " + std::to_string(diag) + "; check the units)");
+    if (diag > 1e8) throw InputError("solid is too large (bounding-box diagonal " + std::to_string(diag) + "; check the units)");
+    GProp_GProps props;
+    BRepGProp::VolumeProperties(solid, props);
+    double volume = props.Mass();
+    if (volume < 0) {
+      solid.Reverse();
+      volume = -volume;
+    }
+    if (!(volume > 1e-9 * diag * diag * diag)) throw InputError("solid has zero volume");
+    auto impl = std::make_shared<SolidImpl>();
+    impl->shape = solid;
+    Solid out(impl);
+    out.name = spec;
+    return out;
+  } catch (const InputError& e) {
+    throw InputError(spec + ": " + e.what());
+  } catch (const Standard_Failure& e) {
+    throw InputError(spec + ": OpenCASCADE failed to read it: " + std::string(e.GetMessageString()));
+  }
+}
+
+}  // namespace mhx::geometry

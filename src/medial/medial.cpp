@@ -1,0 +1,274 @@
+// Stage 2 entry: samples → labelled Voronoi → exact balls → medial vertices (junction clusters),
+// medial edges (seam polylines) and medial surfaces (sheet meshes from Voronoi facets).
+#include "medial/medial.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "core/error.h"
+#include "medial/medial_internal.h"
+
+namespace mhx::medial {
+
+using namespace detail;
+
+namespace {
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+std::vector<int> generators_of(const Refined& b) {
+  std::vector<int> g;
+  for (const auto& c : b.contacts) g.push_back(c.generator);
+  return g;
+}
+
+bool contains(const std::vector<int>& sorted, int g) { return std::binary_search(sorted.begin(), sorted.end(), g); }
+bool includes(const std::vector<int>& big, const std::vector<int>& small) {
+  return std::includes(big.begin(), big.end(), small.begin(), small.end());
+}
+
+MedialPoint to_point(const Refined& b) {
+  MedialPoint p;
+  p.position = b.c;
+  p.radius = b.r;
+  for (const auto& c : b.contacts) p.touches.push_back({c.entity, c.foot - b.c});
+  std::sort(p.touches.begin(), p.touches.end(), [](const Touch& a, const Touch& b) { return a.entity < b.entity; });
+  return p;
+}
+
+/// Orders points lying along one curve: start at an extreme point, walk to nearest unvisited.
+std::vector<int> order_along_curve(const std::vector<int>& ids, const std::vector<MedialPoint>& pts) {
+  if (ids.size() <= 2) return ids;
+  const Vec3 c0 = pts[ids[0]].position;
+  size_t start = 0;
+  double far = -1;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const double d = (pts[ids[i]].position - c0).squaredNorm();
+    if (d > far) far = d, start = i;
+  }
+  std::vector<char> used(ids.size(), 0);
+  std::vector<int> out{ids[start]};
+  used[start] = 1;
+  for (size_t n = 1; n < ids.size(); ++n) {
+    const Vec3& last = pts[out.back()].position;
+    size_t best = 0;
+    double bd = 1e300;
+    for (size_t i = 0; i < ids.size(); ++i)
+      if (!used[i]) {
+        const double d = (pts[ids[i]].position - last).squaredNorm();
+        if (d < bd) bd = d, best = i;
+      }
+    used[best] = 1;
+    out.push_back(ids[best]);
+  }
+  return out;
+}
+
+}  // namespace
+
+MedialObject compute_medial_object(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
+                                   const MedialParams& params, const Context& ctx) {
+  if (!(params.spacing > 0) || params.spacing > 0.5) throw StageError("medial", "spacing must be in (0, 0.5]");
+  MedialObject mo;
+  const double diag = model.diagonal;
+  const GeneratorSet gens = make_generators(model);
+  mo.generators = gens.generators;
+  const double h = params.spacing * diag;
+  mo.spacing = h;
+  const std::vector<Sample> samples = sample_boundary(model, exact, gens, h, params.seed);
+  mo.samples = static_cast<int>(samples.size());
+  if (samples.size() < 8) throw StageError("medial", "too few boundary samples; decrease the spacing");
+  ctx.info("medial: " + std::to_string(samples.size()) + " boundary samples at spacing " + std::to_string(h));
+  const Refiner refiner(model, exact, gens, params.contact_tolerance * diag);
+  VoronoiResult vor = voronoi_medial(samples, gens, refiner, model, ctx);
+  mo.degeneracies = vor.degeneracies;
+  const auto& balls = vor.balls;
+
+  // --- medial vertices: junction balls (rank 3) converge to the same points; cluster them.
+  std::vector<int> ball_point(balls.size(), -1);
+  std::vector<int> ball_vertex(balls.size(), -1);
+  const double merge = std::max(1e-6 * diag, 50 * params.contact_tolerance * diag);
+  for (size_t i = 0; i < balls.size(); ++i) {
+    const auto& b = balls[i];
+    if (b.rank < 3 || b.contacts.size() < 4) continue;
+    int found = -1;
+    for (size_t v = 0; v < mo.vertices.size() && found < 0; ++v)
+      if ((mo.points[mo.vertices[v].point].position - b.c).norm() < merge) found = static_cast<int>(v);
+    if (found < 0) {
+      found = static_cast<int>(mo.vertices.size());
+      mo.vertices.push_back({static_cast<int>(mo.points.size()), {}, {}});
+      mo.points.push_back(to_point(b));
+    }
+    auto& mv = mo.vertices[found];
+    for (int g : generators_of(b))
+      if (!contains(mv.generators, g)) mv.generators.insert(std::upper_bound(mv.generators.begin(), mv.generators.end(), g), g);
+    ball_vertex[i] = found;
+    ball_point[i] = mv.point;
+  }
+  for (size_t i = 0; i < balls.size(); ++i)
+    if (ball_point[i] < 0) {
+      ball_point[i] = static_cast<int>(mo.points.size());
+      mo.points.push_back(to_point(balls[i]));
+    }
+
+  // --- medial edges: seam balls grouped by their generator set and by proximity.
+  std::map<std::vector<int>, std::vector<int>> seam_groups;
+  for (size_t i = 0; i < balls.size(); ++i)
+    if (ball_vertex[i] < 0 && balls[i].contacts.size() >= 3) seam_groups[generators_of(balls[i])].push_back(static_cast<int>(i));
+  const double link = 3.0 * h;
+  for (auto& [gset, ids] : seam_groups) {
+    UnionFind uf(ids.size());
+    std::vector<int> order(ids.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return balls[ids[a]].c.x() < balls[ids[b]].c.x(); });
+    for (size_t a = 0; a < order.size(); ++a)
+      for (size_t b = a + 1; b < order.size(); ++b) {
+        const Vec3& pa = balls[ids[order[a]]].c;
+        const Vec3& pb = balls[ids[order[b]]].c;
+        if (pb.x() - pa.x() > link) break;
+        if ((pa - pb).norm() < link) uf.unite(order[a], order[b]);
+      }
+    std::map<int, std::vector<int>> comps;
+    for (size_t k = 0; k < ids.size(); ++k) comps[uf.find(static_cast<int>(k))].push_back(ball_point[ids[k]]);
+    for (auto& [root, pts] : comps) {
+      MedialEdge me;
+      me.generators = gset;
+      std::vector<int> ordered = order_along_curve(pts, mo.points);
+      // Keep points at least h/3 apart along the curve.
+      for (int p : ordered)
+        if (me.polyline.empty() || (mo.points[p].position - mo.points[me.polyline.back()].position).norm() > h / 3)
+          me.polyline.push_back(p);
+      // Attach ends to medial vertices that touch all of this edge's generators.
+      for (int end = 0; end < 2; ++end) {
+        const int tip = end == 0 ? me.polyline.front() : me.polyline.back();
+        double best = link;
+        int bv = -1;
+        for (size_t v = 0; v < mo.vertices.size(); ++v) {
+          if (!includes(mo.vertices[v].generators, gset)) continue;
+          const double d = (mo.points[mo.vertices[v].point].position - mo.points[tip].position).norm();
+          if (d < best) best = d, bv = static_cast<int>(v);
+        }
+        if (bv < 0) continue;
+        me.ends[end] = MedialVertexId(bv);
+        if (end == 0) me.polyline.insert(me.polyline.begin(), mo.vertices[bv].point);
+        else me.polyline.push_back(mo.vertices[bv].point);
+      }
+      if (me.ends[0].valid() && me.ends[0] == me.ends[1] && me.polyline.size() <= 3) continue;
+      for (size_t k = 1; k < me.polyline.size(); ++k)
+        me.length += (mo.points[me.polyline[k]].position - mo.points[me.polyline[k - 1]].position).norm();
+      mo.edges.push_back(std::move(me));
+    }
+  }
+  // Drop seam fragments shorter than the sample spacing that reach no junction.
+  {
+    std::vector<MedialEdge> kept;
+    for (auto& e : mo.edges)
+      if (e.length >= h || e.ends[0].valid() || e.ends[1].valid()) kept.push_back(std::move(e));
+    mo.edges = std::move(kept);
+  }
+  std::vector<int> point_edge(mo.points.size(), -1);
+  for (size_t e = 0; e < mo.edges.size(); ++e) {
+    for (int p : mo.edges[e].polyline)
+      if (point_edge[p] < 0) point_edge[p] = static_cast<int>(e);
+    for (auto v : mo.edges[e].ends)
+      if (v.valid()) mo.vertices[v.index()].edges.push_back(MedialEdgeId(static_cast<int>(e)));
+  }
+  for (size_t i = 0; i < balls.size(); ++i)  // seam points dropped by decimation still belong to their edge
+    if (point_edge[ball_point[i]] < 0 && balls[i].contacts.size() >= 3) {
+      const auto g = generators_of(balls[i]);
+      for (size_t e = 0; e < mo.edges.size(); ++e)
+        if (mo.edges[e].generators == g) point_edge[ball_point[i]] = static_cast<int>(e);
+    }
+
+  // --- medial surfaces: Voronoi facets between two generators, fan-triangulated.
+  std::map<std::pair<int, int>, std::vector<std::array<int, 3>>> sheet_tris;
+  for (const auto& f : vor.facets) {
+    bool ok = true;
+    for (int b : f.ring) {
+      const auto g = generators_of(balls[b]);
+      ok = ok && contains(g, f.ga) && contains(g, f.gb);
+    }
+    if (!ok) continue;
+    std::vector<int> ring;
+    for (int b : f.ring)
+      if (ring.empty() || ball_point[b] != ring.back()) ring.push_back(ball_point[b]);
+    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    for (size_t k = 1; k + 1 < ring.size(); ++k) {
+      const std::array<int, 3> t{ring[0], ring[k], ring[k + 1]};
+      const Vec3 &a = mo.points[t[0]].position, &b = mo.points[t[1]].position, &c = mo.points[t[2]].position;
+      if ((b - a).cross(c - a).norm() < 1e-12 * diag * diag) continue;
+      const bool seam_only = mo.points[t[0]].touches.size() > 2 && mo.points[t[1]].touches.size() > 2 &&
+                             mo.points[t[2]].touches.size() > 2;
+      if (seam_only) continue;
+      sheet_tris[{f.ga, f.gb}].push_back(t);
+    }
+  }
+  for (auto& [pair, tris] : sheet_tris) {
+    // Connected components through shared non-seam points.
+    UnionFind uf(tris.size());
+    std::map<int, int> first_tri;
+    for (size_t t = 0; t < tris.size(); ++t)
+      for (int p : tris[t]) {
+        if (mo.points[p].touches.size() > 2) continue;
+        auto [it, fresh] = first_tri.emplace(p, static_cast<int>(t));
+        if (!fresh) uf.unite(it->second, static_cast<int>(t));
+      }
+    std::map<int, std::vector<int>> comps;
+    for (size_t t = 0; t < tris.size(); ++t) comps[uf.find(static_cast<int>(t))].push_back(static_cast<int>(t));
+    for (auto& [root, list] : comps) {
+      if (static_cast<int>(list.size()) < params.min_surface_triangles) continue;
+      MedialSurface s;
+      s.generators = {pair.first, pair.second};
+      std::map<int, int> local;
+      std::set<EntityRef> ents;
+      std::set<int> edges;
+      for (int t : list) {
+        std::array<int, 3> lt;
+        for (int k = 0; k < 3; ++k) {
+          const int p = tris[t][k];
+          auto [it, fresh] = local.emplace(p, static_cast<int>(s.points.size()));
+          if (fresh) {
+            s.points.push_back(p);
+            for (const auto& tv : mo.points[p].touches) ents.insert(tv.entity);
+            if (point_edge[p] >= 0) edges.insert(point_edge[p]);
+          }
+          lt[k] = it->second;
+        }
+        const Vec3 &a = mo.points[tris[t][0]].position, &b = mo.points[tris[t][1]].position, &c = mo.points[tris[t][2]].position;
+        s.area += 0.5 * (b - a).cross(c - a).norm();
+        s.triangles.push_back(lt);
+      }
+      s.boundary_entities.assign(ents.begin(), ents.end());
+      for (int e : edges) s.edges.emplace_back(e);
+      mo.surfaces.push_back(std::move(s));
+    }
+  }
+  // Drop sheet fragments: tiny area compared with the largest sheet of the same pair is noise.
+  {
+    const double min_area = 0.5 * h * h;
+    std::vector<MedialSurface> kept;
+    for (auto& s : mo.surfaces)
+      if (s.area >= min_area) kept.push_back(std::move(s));
+    mo.surfaces = std::move(kept);
+  }
+  for (size_t s = 0; s < mo.surfaces.size(); ++s)
+    for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));
+  return mo;
+}
+
+}  // namespace mhx::medial

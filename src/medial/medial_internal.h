@@ -1,0 +1,92 @@
+// Internal to the medial stage: boundary samples, generators with bounding boxes, and the exact
+// refinement of candidate ball centres. No CGAL here; voronoi.cpp is the only CGAL unit.
+#pragma once
+#include <optional>
+#include <vector>
+
+#include "medial/medial.h"
+
+namespace mhx::medial::detail {
+
+using geometry::Box3;
+
+/// A boundary sample: a point on a generator, with outward normals for the inside test.
+struct Sample {
+  Vec3 p;
+  int generator = -1;
+  Vec3 n0 = Vec3::Zero();   ///< outward normal (faces) or first parent face normal (edges)
+  Vec3 n1 = Vec3::Zero();   ///< second parent face normal (edges/vertices), else zero
+};
+
+struct GeneratorSet {
+  std::vector<Generator> generators;
+  std::vector<Box3> boxes;              ///< bounding box of each generator
+  std::vector<int> face_generator;      ///< generator of each face
+  std::vector<int> edge_generator;      ///< generator of each concave edge, else -1
+  std::vector<int> vertex_generator;    ///< generator of each concave corner, else -1
+};
+
+/// Faces joined by smooth edges form one generator; concave edges and concave corners are
+/// generators of their own.
+GeneratorSet make_generators(const geometry::BoundaryModel& model);
+
+/// Poisson-disc samples of every generator at spacing h, deterministic for a seed.
+std::vector<Sample> sample_boundary(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
+                                    const GeneratorSet& gens, double h, unsigned seed);
+
+/// One contact of a ball with a generator.
+struct Contact {
+  int generator = -1;
+  EntityRef entity;
+  Vec3 foot = Vec3::Zero();
+  double distance = 0;
+};
+
+/// A ball centre moved onto the exact medial object.
+struct Refined {
+  bool valid = false;
+  Vec3 c = Vec3::Zero();
+  double r = 0;
+  std::vector<Contact> contacts;   ///< sorted by generator, one per generator
+  int rank = 0;                    ///< rank of the equidistance constraints: 1 sheet, 2 seam, 3 junction
+};
+
+/// Exact distances to generators and the Gauss–Newton projection onto the medial object.
+class Refiner {
+ public:
+  Refiner(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact, const GeneratorSet& gens,
+          double tolerance);
+  /// Closest contact of point c with generator g from inside (nullopt if none).
+  std::optional<Contact> contact(int g, const Vec3& c) const;
+  /// Moves c onto the points equidistant from `start` generators (adding any generator found
+  /// closer on the way) and returns the ball with all its contacts.
+  Refined refine(const Vec3& c, std::vector<int> start) const;
+
+ private:
+  const geometry::BoundaryModel& model_;
+  const geometry::ExactGeometry& exact_;
+  const GeneratorSet& gens_;
+  double tol_;
+};
+
+/// Rank of the equidistance constraints of a set of unit touching directions.
+int constraint_rank(const std::vector<Vec3>& unit_dirs);
+
+/// What the CGAL part hands back: for every candidate Delaunay cell, its refined ball; and the
+/// Voronoi facets (rings of cells) between samples of two different generators.
+struct VoronoiResult {
+  std::vector<Refined> balls;                   ///< one per candidate cell
+  struct Facet {
+    int ga = -1, gb = -1;                       ///< generators of the two samples (ga < gb)
+    std::vector<int> ring;                      ///< indices into balls, in cyclic order
+  };
+  std::vector<Facet> facets;
+  std::vector<Degeneracy> degeneracies;
+  int cells = 0;                                ///< finite Delaunay cells
+};
+
+/// Delaunay of the samples, candidate cells refined with `refiner`, facets collected.
+VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens, const Refiner& refiner,
+                             const geometry::BoundaryModel& model, const Context& ctx);
+
+}  // namespace mhx::medial::detail

@@ -1,0 +1,79 @@
+// The medial object (stage 2 output): medial surfaces as triangle meshes, medial edges as
+// polylines, medial vertices; every medial point with its radius and touching vectors.
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/ids.h"
+
+namespace mhx::medial {
+
+using Vec3 = Eigen::Vector3d;
+
+/// \brief One contact of a medial ball with the boundary.
+struct Touch {
+  EntityRef entity;  ///< the boundary face, edge or vertex the ball touches
+  Vec3 vector;       ///< from the medial point to the contact point; length = radius
+};
+
+/// \brief A point of the medial object: centre of a maximal inscribed ball.
+struct MedialPoint {
+  Vec3 position = Vec3::Zero();
+  double radius = 0;              ///< ball radius (model units)
+  std::vector<Touch> touches;     ///< one per touched entity, sorted by entity
+};
+
+/// \brief What generates a part of the medial object: a face (or faces joined by smooth
+/// edges), a concave edge, or a concave corner vertex.
+struct Generator {
+  EntityKind kind = EntityKind::Face;
+  std::vector<std::int32_t> members;   ///< face ids (kind Face), or the one edge / vertex id
+};
+
+/// \brief A medial surface (sheet): the centres of balls touching two generators.
+struct MedialSurface {
+  std::array<int, 2> generators{-1, -1};        ///< indices into MedialObject::generators
+  std::vector<int> points;                      ///< #V indices into MedialObject::points
+  std::vector<std::array<int, 3>> triangles;    ///< #T triangles, indices into `points` (local)
+  std::vector<EntityRef> boundary_entities;     ///< faces/edges/vertices its balls touch, sorted
+  std::vector<MedialEdgeId> edges;              ///< medial edges on its border
+  double area = 0;
+};
+
+/// \brief A medial edge (seam): centres of balls touching three or more generators.
+struct MedialEdge {
+  std::vector<int> generators;                  ///< sorted generator indices (≥ 3)
+  std::vector<int> polyline;                    ///< ordered indices into MedialObject::points
+  std::array<MedialVertexId, 2> ends;           ///< medial vertex at each end (invalid: ends on the boundary)
+  std::vector<MedialSurfaceId> surfaces;        ///< sheets meeting along it
+  double length = 0;
+};
+
+/// \brief A medial vertex (junction): a ball touching four or more generators.
+struct MedialVertex {
+  int point = -1;                               ///< index into MedialObject::points
+  std::vector<int> generators;                  ///< sorted generator indices (≥ 4)
+  std::vector<MedialEdgeId> edges;              ///< medial edges ending here
+};
+
+/// \brief A place where the medial object is degenerate (finite contact with one curved face).
+struct Degeneracy {
+  FaceId face;          ///< the face the balls touch along a curve or a patch
+  Vec3 example;         ///< one such ball centre
+  int count = 0;        ///< how many Voronoi vertices showed it
+};
+
+struct MedialObject {
+  std::vector<Generator> generators;
+  std::vector<MedialPoint> points;
+  std::vector<MedialSurface> surfaces;
+  std::vector<MedialEdge> edges;
+  std::vector<MedialVertex> vertices;
+  std::vector<Degeneracy> degeneracies;         ///< empty when the medial object is generic
+  double spacing = 0;                           ///< boundary sample spacing used (model units)
+  int samples = 0;                              ///< number of boundary samples
+};
+
+}  // namespace mhx::medial

@@ -1,0 +1,27 @@
+#include "medial/validate.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mhx::medial {
+
+MedialCheck check_medial(const MedialObject& mo, const geometry::ExactGeometry& exact, double diagonal, int stride,
+                         bool check_entities) {
+  MedialCheck out;
+  stride = std::max(1, stride);
+  for (size_t i = 0; i < mo.points.size(); i += stride) {
+    const MedialPoint& p = mo.points[i];
+    const double d = exact.distance_to_boundary(p.position);
+    out.max_radius_error = std::max(out.max_radius_error, std::abs(d - p.radius) / diagonal);
+    for (const Touch& t : p.touches) {
+      out.max_touch_length_error = std::max(out.max_touch_length_error, std::abs(t.vector.norm() - p.radius) / diagonal);
+      if (check_entities)
+        out.max_touch_entity_error =
+            std::max(out.max_touch_entity_error, exact.distance_to_entity(t.entity, p.position + t.vector) / diagonal);
+    }
+    ++out.checked;
+  }
+  return out;
+}
+
+}  // namespace mhx::medial

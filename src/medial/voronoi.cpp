@@ -1,0 +1,148 @@
+// The only CGAL translation unit: 3D Delaunay of the labelled boundary samples; candidate
+// Voronoi vertices (cell circumcentres inside the solid) are refined onto the exact medial object.
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <map>
+
+#include "medial/medial_internal.h"
+
+namespace mhx::medial::detail {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<int, K, CGAL::Delaunay_triangulation_cell_base_3<K>>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
+using Point = K::Point_3;
+
+Vec3 vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+/// Votes of the four samples: is the circumcentre on the inner side of their faces?
+bool inside_vote(const Vec3& c, double R, const std::array<const Sample*, 4>& s) {
+  double score = 0;
+  for (const Sample* x : s) {
+    const Vec3 d = (c - x->p) / std::max(R, 1e-300);
+    double v = d.dot(x->n0);
+    if (x->n1.squaredNorm() > 0) v = std::max(v, d.dot(x->n1));
+    score += v;
+  }
+  return score < 0;
+}
+
+}  // namespace
+
+VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens, const Refiner& refiner,
+                             const geometry::BoundaryModel& model, const Context& ctx) {
+  VoronoiResult out;
+  std::vector<std::pair<Point, int>> pts;
+  pts.reserve(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i)
+    pts.emplace_back(Point(samples[i].p.x(), samples[i].p.y(), samples[i].p.z()), static_cast<int>(i));
+  ctx.report("medial: Delaunay", 0);
+  Delaunay dt(pts.begin(), pts.end());
+  out.cells = static_cast<int>(dt.number_of_finite_cells());
+
+  // Deterministic cell order: sort handles by their sorted vertex sample indices.
+  std::vector<Delaunay::Cell_handle> cells;
+  cells.reserve(dt.number_of_finite_cells());
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    c->info() = -1;
+    cells.push_back(c);
+  }
+  auto key = [](Delaunay::Cell_handle c) {
+    std::array<int, 4> k{c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::sort(cells.begin(), cells.end(), [&](auto a, auto b) { return key(a) < key(b); });
+
+  std::map<int, Degeneracy> degenerate;  // by face
+  const double diag = model.diagonal;
+  for (size_t ci = 0; ci < cells.size(); ++ci) {
+    if (ci % 4096 == 0) ctx.report("medial: refining Voronoi vertices", static_cast<double>(ci) / cells.size());
+    auto cell = cells[ci];
+    std::array<const Sample*, 4> s;
+    std::vector<int> gset;
+    for (int k = 0; k < 4; ++k) {
+      s[k] = &samples[cell->vertex(k)->info()];
+      gset.push_back(s[k]->generator);
+    }
+    std::sort(gset.begin(), gset.end());
+    gset.erase(std::unique(gset.begin(), gset.end()), gset.end());
+    const Vec3 c = vec(CGAL::circumcenter(cell->vertex(0)->point(), cell->vertex(1)->point(), cell->vertex(2)->point(),
+                                          cell->vertex(3)->point()));
+    const double R = (c - s[0]->p).norm();
+    if (!(R < diag) || !inside_vote(c, R, s)) continue;
+    if (gset.size() == 1) {
+      // Balls touching one curved face at points far apart: finite contact (axis, centre, circle).
+      const Generator& g = gens.generators[gset[0]];
+      if (g.kind != EntityKind::Face) continue;
+      double min_cos = 1;
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) min_cos = std::min(min_cos, (s[a]->p - c).normalized().dot((s[b]->p - c).normalized()));
+      if (min_cos > -0.5) continue;  // spread under 120 degrees: an ordinary flat cell
+      const auto own = refiner.contact(gset[0], c);
+      if (!own || std::abs(own->distance - R) > 0.1 * R) continue;
+      bool closer = false;
+      for (int o = 0; o < static_cast<int>(gens.generators.size()) && !closer; ++o) {
+        if (o == gset[0]) continue;
+        const auto ct = refiner.contact(o, c);
+        closer = ct && ct->distance < own->distance * (1 - 1e-3);
+      }
+      if (closer) continue;
+      auto& d = degenerate[own->entity.index];
+      d.face = FaceId(own->entity.index);
+      if (d.count++ == 0) d.example = c;
+      continue;
+    }
+    Refined ball = refiner.refine(c, gset);
+    if (!ball.valid) continue;
+    cell->info() = static_cast<int>(out.balls.size());
+    out.balls.push_back(std::move(ball));
+  }
+  for (auto& [f, d] : degenerate)
+    if (d.count >= 3) out.degeneracies.push_back(d);
+
+  // Voronoi facets dual to Delaunay edges joining two generators, with every ring cell refined.
+  ctx.report("medial: Voronoi facets", 1);
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+    const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
+    int ga = samples[va->info()].generator, gb = samples[vb->info()].generator;
+    if (ga == gb) continue;
+    if (ga > gb) std::swap(ga, gb);
+    VoronoiResult::Facet facet{ga, gb, {}};
+    auto cc = dt.incident_cells(*e), done = cc;
+    bool ok = true;
+    do {
+      if (dt.is_infinite(cc) || cc->info() < 0) {
+        ok = false;
+        break;
+      }
+      facet.ring.push_back(cc->info());
+    } while (++cc != done);
+    if (!ok || facet.ring.size() < 3) continue;
+    // Canonical ring: smallest index first, turning right-handed about the sample a->b axis.
+    Vec3 pa = samples[va->info()].p, pb = samples[vb->info()].p;
+    if (samples[va->info()].generator != ga) std::swap(pa, pb);
+    Vec3 normal = Vec3::Zero();
+    const Vec3 o = out.balls[facet.ring[0]].c;
+    for (size_t k = 1; k + 1 < facet.ring.size(); ++k)
+      normal += (out.balls[facet.ring[k]].c - o).cross(out.balls[facet.ring[k + 1]].c - o);
+    if (normal.dot(pb - pa) < 0) std::reverse(facet.ring.begin(), facet.ring.end());
+    std::rotate(facet.ring.begin(), std::min_element(facet.ring.begin(), facet.ring.end()), facet.ring.end());
+    out.facets.push_back(std::move(facet));
+  }
+  // Facet order independent of CGAL's internal storage.
+  std::sort(out.facets.begin(), out.facets.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.ga, a.gb, a.ring) < std::tie(b.ga, b.gb, b.ring);
+  });
+  return out;
+}
+
+}  // namespace mhx::medial::detail

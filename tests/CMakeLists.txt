@@ -1,0 +1,5 @@
+include(GoogleTest)
+add_subdirectory(frames)
+add_subdirectory(geometry)
+add_subdirectory(medial)
+add_subdirectory(app)
