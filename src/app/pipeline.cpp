@@ -70,6 +70,12 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
                  {"max_radius_error", check.max_radius_error},
                  {"max_touch_length_error", check.max_touch_length_error},
                  {"checked_points", check.checked}};
+  if (check.worst_point >= 0) {
+    const auto& wp = m.points[check.worst_point];
+    r["medial"]["worst_point"] = {{"position", {wp.position.x(), wp.position.y(), wp.position.z()}},
+                                  {"radius", wp.radius},
+                                  {"touches", wp.touches.size()}};
+  }
   r["time"]["medial_s"] = medial_s;
   r["time"]["check_s"] = t_check.seconds();
   return run;

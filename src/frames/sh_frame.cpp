@@ -72,69 +72,67 @@ Zyz zyz_angles(const Matrix3d& R) {
   return e;
 }
 
-/// \brief Precomputed tables: Rx(pi/2) matrix, so(3) generators, projection seeds.
+/// \brief Precomputed tables: the Rx(pi/2) matrix and the so(3) generators.
 struct Tables {
-  SHMatrix X;                   // sh rotation of Rx(pi/2)
-  std::array<SHMatrix, 3> L;    // d/dt sh_rotation(exp(t [e_k]x)) at t = 0
-  std::vector<Matrix3d> seed_R;
-  std::vector<SH9> seed_sh;
+  SHMatrix X;                 // sh rotation of Rx(pi/2)
+  std::array<SHMatrix, 3> L;  // d/dt sh_rotation(exp(t [e_k]x)) at t = 0
 };
-
-double radical_inverse(unsigned i, unsigned base) {
-  double f = 1.0, r = 0.0;
-  for (; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
-}
-
-Tables make_tables() {
-  Tables t;
-  t.X = make_rot_x_half_pi();
-  SHMatrix Lz = SHMatrix::Zero();
-  for (int m = 1; m <= 4; ++m) {
-    Lz(4 + m, 4 - m) = -m;
-    Lz(4 - m, 4 + m) = m;
-  }
-  // Generator about axis Q e_z is rho(Q) Lz rho(Q)^T; Ry(pi/2) e_z = e_x, Rx(-pi/2) e_z = e_y.
-  const SHMatrix Ry90 = t.X.transpose() * sh_rotation_z(kPi / 2) * t.X;
-  t.L[0] = Ry90 * Lz * Ry90.transpose();
-  t.L[1] = t.X.transpose() * Lz * t.X;
-  t.L[2] = Lz;
-  return t;
-}
-
-/// \brief Deterministic, roughly uniform rotations (Halton points mapped by Shoemake's method).
-void make_seeds(Tables& t) {
-  constexpr unsigned kSeeds = 48;
-  t.seed_R.push_back(Matrix3d::Identity());
-  for (unsigned i = 1; i < kSeeds; ++i) {
-    const double u1 = radical_inverse(i, 2), u2 = radical_inverse(i, 3), u3 = radical_inverse(i, 5);
-    const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-    Eigen::Quaterniond q(b * std::cos(2 * kPi * u3), a * std::sin(2 * kPi * u2),
-                         a * std::cos(2 * kPi * u2), b * std::sin(2 * kPi * u3));
-    t.seed_R.push_back(q.normalized().toRotationMatrix());
-  }
-}
 
 const Tables& tables() {
   static const Tables t = [] {
-    Tables r = make_tables();
-    make_seeds(r);
+    Tables r;
+    r.X = make_rot_x_half_pi();
+    SHMatrix Lz = SHMatrix::Zero();
+    for (int m = 1; m <= 4; ++m) {
+      Lz(4 + m, 4 - m) = -m;
+      Lz(4 - m, 4 + m) = m;
+    }
+    // Generator about axis Q e_z is rho(Q) Lz rho(Q)^T; Ry(pi/2) e_z = e_x, Rx(-pi/2) e_z = e_y.
+    const SHMatrix Ry90 = r.X.transpose() * sh_rotation_z(kPi / 2) * r.X;
+    r.L[0] = Ry90 * Lz * Ry90.transpose();
+    r.L[1] = r.X.transpose() * Lz * r.X;
+    r.L[2] = Lz;
     return r;
   }();
   return t;
 }
 
-/// \brief SH vectors of the seeds; a second static because sh_from_rotation needs tables().
-const std::vector<SH9>& seed_frames() {
-  static const std::vector<SH9> s = [] {
-    std::vector<SH9> r;
-    for (const Matrix3d& R : tables().seed_R) r.push_back(sh_from_rotation(R));
+/// \brief A rotation Q with Q e_z = +-n, chosen deterministically: the minimal rotation from e_z
+/// to whichever of +-n has z >= 0 (Rodrigues' formula, never singular there).
+Matrix3d rotation_taking_z_to(Vector3d n) {
+  n.normalize();
+  if (n.z() < 0) n = -n;
+  const Vector3d v(-n.y(), n.x(), 0.0);  // e_z x n
+  Matrix3d K;
+  K << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return Matrix3d::Identity() + K + K * K / (1.0 + n.z());
+}
+
+/// \brief Seeding grid for the projection: Fibonacci directions n on the upper hemisphere with
+/// Q_n e_z = n, and the rows rho(Q_n) e_4, rho(Q_n) e_0, rho(Q_n) e_8, so that M a gives the
+/// coefficients 4, 0, 8 of a seen from n (see nearest_frame_with_axis).
+struct AxisGrid {
+  std::vector<Matrix3d> Q;
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> M;
+};
+
+const AxisGrid& axis_grid() {
+  static const AxisGrid g = [] {
+    constexpr int kDirs = 150;
+    const double golden = kPi * (3.0 - std::sqrt(5.0));
+    AxisGrid r;
+    r.M.resize(3 * kDirs, 9);
+    for (int i = 0; i < kDirs; ++i) {
+      const double z = (i + 0.5) / kDirs, rho = std::sqrt(1 - z * z), phi = golden * i;
+      r.Q.push_back(rotation_taking_z_to(Vector3d(rho * std::cos(phi), rho * std::sin(phi), z)));
+      const SHMatrix S = sh_rotation(r.Q.back());
+      r.M.row(3 * i) = S.col(4).transpose();
+      r.M.row(3 * i + 1) = S.col(0).transpose();
+      r.M.row(3 * i + 2) = S.col(8).transpose();
+    }
     return r;
   }();
-  return s;
+  return g;
 }
 
 Matrix3d exp_so3(const Vector3d& w) {
@@ -186,17 +184,6 @@ double ascend(const SH9& a, Matrix3d& R) {
     if (!accepted || step.norm() < 1e-11) break;
   }
   return f;
-}
-
-/// \brief A rotation Q with Q e_z = +-n, chosen deterministically: the minimal rotation from e_z
-/// to whichever of +-n has z >= 0 (Rodrigues' formula, never singular there).
-Matrix3d rotation_taking_z_to(Vector3d n) {
-  n.normalize();
-  if (n.z() < 0) n = -n;
-  const Vector3d v(-n.y(), n.x(), 0.0);  // e_z x n
-  Matrix3d K;
-  K << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return Matrix3d::Identity() + K + K * K / (1.0 + n.z());
 }
 
 bool unit_or_zero(const Vector3d& v, Vector3d& out) {
@@ -296,17 +283,30 @@ Matrix3d rotation_from_sh(const SH9& a) {
   const double n = a.norm();
   if (!(n > 0.0) || !std::isfinite(n)) return Matrix3d::Identity();
   const SH9 an = a / n;
-  const std::vector<SH9>& seeds = seed_frames();
-  const std::vector<Matrix3d>& seed_R = tables().seed_R;
-  // Screen all seeds by <a, seed>, then ascend from the best few and keep the best result.
-  std::vector<std::pair<double, std::size_t>> score;
-  for (std::size_t i = 0; i < seeds.size(); ++i) score.emplace_back(-an.dot(seeds[i]), i);
-  constexpr std::size_t kAscents = 4;
-  std::partial_sort(score.begin(), score.begin() + kAscents, score.end());
+  // <a, frame(R)> is proportional to a(r1) + a(r2) + a(r3) over the axes r_k of R. Screen every
+  // grid direction by the exact best score of the frames having that axis (closed form, as in
+  // nearest_frame_with_axis), then run Newton ascents from the best few distinct such frames.
+  const AxisGrid& grid = axis_grid();
+  const Eigen::VectorXd b = grid.M * an;
+  const std::size_t nd = grid.Q.size();
+  std::vector<std::pair<double, std::size_t>> score(nd);
+  for (std::size_t i = 0; i < nd; ++i)
+    score[i] = {-(kRef4 * b[3 * i] + kRef8 * std::hypot(b[3 * i + 1], b[3 * i + 2])), i};
+  std::sort(score.begin(), score.end());
+  constexpr std::size_t kAscents = 3;
+  constexpr double kDistinct = 0.5;  // seeds closer than this (SH distance) count as the same
+  std::vector<SH9> started;
   Matrix3d best = Matrix3d::Identity();
   double best_f = -2.0;
-  for (std::size_t k = 0; k < kAscents; ++k) {
-    Matrix3d R = seed_R[score[k].second];
+  for (std::size_t k = 0; k < nd && started.size() < kAscents; ++k) {
+    const std::size_t i = score[k].second;
+    Matrix3d R = grid.Q[i] * Eigen::AngleAxisd(std::atan2(b[3 * i + 1], b[3 * i + 2]) / 4,
+                                               Vector3d::UnitZ()).toRotationMatrix();
+    const SH9 s = sh_from_rotation(R);
+    bool seen = false;
+    for (const SH9& o : started) seen = seen || frame_distance(o, s) < kDistinct;
+    if (seen) continue;
+    started.push_back(s);
     const double f = ascend(an, R);
     if (f > best_f + 1e-14) {
       best_f = f;

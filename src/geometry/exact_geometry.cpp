@@ -119,8 +119,8 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
     gp_Pnt tmp;
     gp_Vec n;
     gf.Normal(u, v, tmp, n);
-    if (d > 0 && n.Magnitude() > 0 && (p - xv).dot(Vec3(n.X(), n.Y(), n.Z())) > 0) return;
-    best = Foot{xv, d};
+    const bool behind = d > 0 && n.Magnitude() > 0 && (p - xv).dot(Vec3(n.X(), n.Y(), n.Z())) > 0;
+    best = Foot{xv, d, behind};
   };
   if (q.plane) {
     double u, v;

@@ -43,8 +43,9 @@ BoundaryModel build_boundary_model(const Solid& solid, const BoundaryParams& par
 
 /// \brief A closest point on a boundary entity.
 struct Foot {
-  Vec3 point;        ///< the closest point
-  double distance;   ///< |query - point|
+  Vec3 point;            ///< the closest point
+  double distance;       ///< |query - point|
+  bool behind = false;   ///< the query is on the outer side of the face there (outside the solid)
 };
 
 struct ExactGeometryImpl;
@@ -59,8 +60,9 @@ class ExactGeometry {
   ExactGeometry& operator=(const ExactGeometry&) = delete;
 
   /// Nearest critical point of the distance to face f's surface that lies inside the trimmed
-  /// face (nullopt if none does). For a point inside the solid whose true closest point on f
-  /// is on f's border, some other entity is at least as close.
+  /// face (nullopt if none does), flagged `behind` when p is on the face's outer side. For a
+  /// point inside the solid whose true closest point on f is on f's border, some other entity
+  /// is at least as close.
   std::optional<Foot> project_to_face(FaceId f, const Vec3& p) const;
   /// Nearest point of edge e strictly between its ends (nullopt if the foot is at/over an end).
   std::optional<Foot> project_to_edge(EdgeId e, const Vec3& p) const;

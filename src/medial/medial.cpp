@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -81,14 +82,14 @@ std::vector<int> order_along_curve(const std::vector<int>& ids, const std::vecto
 
 }  // namespace
 
-MedialObject compute_medial_object(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
-                                   const MedialParams& params, const Context& ctx) {
-  if (!(params.spacing > 0) || params.spacing > 0.5) throw StageError("medial", "spacing must be in (0, 0.5]");
+namespace {
+
+/// One pass of the labelled-Voronoi construction at sample spacing h (model units).
+MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
+                         const GeneratorSet& gens, double h, const MedialParams& params, const Context& ctx) {
   MedialObject mo;
   const double diag = model.diagonal;
-  const GeneratorSet gens = make_generators(model);
   mo.generators = gens.generators;
-  const double h = params.spacing * diag;
   mo.spacing = h;
   const std::vector<Sample> samples = sample_boundary(model, exact, gens, h, params.seed);
   mo.samples = static_cast<int>(samples.size());
@@ -268,6 +269,37 @@ MedialObject compute_medial_object(const geometry::BoundaryModel& model, const g
   }
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
     for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));
+  return mo;
+}
+
+/// Thinnest wall seen by a pass: twice the largest radius along the narrowest medial edge.
+double thinnest_wall(const MedialObject& mo) {
+  double t = std::numeric_limits<double>::infinity();
+  for (const auto& e : mo.edges) {
+    double rmax = 0;
+    for (int p : e.polyline) rmax = std::max(rmax, mo.points[p].radius);
+    if (rmax > 0) t = std::min(t, 2 * rmax);
+  }
+  return t;
+}
+
+}  // namespace
+
+MedialObject compute_medial_object(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
+                                   const MedialParams& params, const Context& ctx) {
+  if (!(params.spacing > 0) || params.spacing > 0.5) throw StageError("medial", "spacing must be in (0, 0.5]");
+  const GeneratorSet gens = make_generators(model);
+  const double h = params.spacing * model.diagonal;
+  MedialObject mo = medial_pass(model, exact, gens, h, params, ctx);
+  // Thin walls need finer samples: a second pass at a fraction of the thinnest wall.
+  const double wall = thinnest_wall(mo);
+  const double h2 = std::max(params.thickness_fraction * wall, params.min_spacing * model.diagonal);
+  if (std::isfinite(wall) && h2 < 0.8 * h) {
+    ctx.info("medial: thinnest wall " + std::to_string(wall) + ", resampling at spacing " + std::to_string(h2));
+    mo = medial_pass(model, exact, gens, h2, params, ctx);
+  }
+  if (mo.degeneracies.empty() && mo.surfaces.empty())
+    throw StageError("medial", "found no medial surface (" + std::to_string(mo.samples) + " samples); try a smaller --spacing");
   return mo;
 }
 

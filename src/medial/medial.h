@@ -12,7 +12,9 @@ struct MedialParams {
   /// Boundary sample spacing, relative to the bounding-box diagonal.
   double spacing = 0.02;
   /// Spacing is also capped at this fraction of the thinnest wall found by a first pass.
-  double thickness_fraction = 0.3;
+  double thickness_fraction = 0.15;
+  /// Lower bound of the spacing, relative to the diagonal (bounds the sample count).
+  double min_spacing = 2e-3;
   /// Seed of the deterministic sampler.
   unsigned seed = 1;
   /// Touching tolerance: generators within this distance (relative to the diagonal) of the

@@ -26,8 +26,7 @@ struct GeneratorSet {
   std::vector<int> vertex_generator;    ///< generator of each concave corner, else -1
 };
 
-/// Faces joined by smooth edges form one generator; concave edges and concave corners are
-/// generators of their own.
+/// Every face, concave edge and concave corner is a generator.
 GeneratorSet make_generators(const geometry::BoundaryModel& model);
 
 /// Poisson-disc samples of every generator at spacing h, deterministic for a seed.
@@ -40,6 +39,7 @@ struct Contact {
   EntityRef entity;
   Vec3 foot = Vec3::Zero();
   double distance = 0;
+  bool behind = false;   ///< the point is on the outer side of this face: outside the solid
 };
 
 /// A ball centre moved onto the exact medial object.

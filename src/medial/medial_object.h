@@ -25,8 +25,8 @@ struct MedialPoint {
   std::vector<Touch> touches;     ///< one per touched entity, sorted by entity
 };
 
-/// \brief What generates a part of the medial object: a face (or faces joined by smooth
-/// edges), a concave edge, or a concave corner vertex.
+/// \brief What generates a part of the medial object: a face, a concave edge, or a concave
+/// corner vertex.
 struct Generator {
   EntityKind kind = EntityKind::Face;
   std::vector<std::int32_t> members;   ///< face ids (kind Face), or the one edge / vertex id

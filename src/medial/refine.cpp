@@ -20,7 +20,7 @@ std::optional<Contact> Refiner::contact(int g, const Vec3& c) const {
       for (int f : gen.members) {
         const auto foot = exact_.project_to_face(FaceId(f), c);
         if (foot && (!best || foot->distance < best->distance))
-          best = Contact{g, EntityRef::face(FaceId(f)), foot->point, foot->distance};
+          best = Contact{g, EntityRef::face(FaceId(f)), foot->point, foot->distance, foot->behind};
       }
       break;
     case EntityKind::Edge: {
@@ -70,7 +70,10 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
     for (int it = 0; it < 16; ++it) {
       contacts.clear();
       for (int g : set)
-        if (auto ct = contact(g, c)) contacts.push_back(*ct);
+        if (auto ct = contact(g, c)) {
+          if (ct->behind) return out;  // moved outside the solid
+          contacts.push_back(*ct);
+        }
       if (contacts.size() < 2) return out;
       const size_t m = contacts.size();
       Eigen::MatrixXd J(m - 1, 3);
@@ -101,13 +104,17 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
       if (box_distance(gens_.boxes[g], c) > r + tol_) continue;
       const auto ct = contact(g, c);
       if (!ct || ct->distance > r + tol_) continue;
+      if (ct->behind) return out;  // outside the solid
       set.insert(std::upper_bound(set.begin(), set.end(), g), g);
       if (ct->distance < r - tol_) moved = true;
     }
     if (!moved) {
       contacts.clear();
       for (int g : set)
-        if (auto ct = contact(g, c)) contacts.push_back(*ct);
+        if (auto ct = contact(g, c)) {
+          if (ct->behind) return out;
+          contacts.push_back(*ct);
+        }
       break;
     }
     if (outer == 5) return out;

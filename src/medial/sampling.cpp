@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <unordered_map>
+#include <algorithm>
 
 #include "medial/medial_internal.h"
 
@@ -12,33 +13,16 @@ using geometry::Convexity;
 
 GeneratorSet make_generators(const geometry::BoundaryModel& model) {
   GeneratorSet out;
+  // Every face is a generator of its own, also across smooth (tangent-continuous) edges: two
+  // such faces have no interior point equidistant from both with both feet inside, so no
+  // spurious sheet arises, while a part whose faces are all joined smoothly (a rounded cube)
+  // keeps its sheets between opposite faces.
   const int nf = static_cast<int>(model.faces.size());
-  // Union-find over faces joined by smooth (tangent-continuous) non-seam edges.
-  std::vector<int> parent(nf);
-  for (int i = 0; i < nf; ++i) parent[i] = i;
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (const auto& e : model.edges) {
-    if (e.degenerate || e.seam || e.convexity != Convexity::Smooth) continue;
-    if (!e.faces[0].valid() || !e.faces[1].valid()) continue;
-    const int a = find(e.faces[0].value), b = find(e.faces[1].value);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
   out.face_generator.assign(nf, -1);
-  std::unordered_map<int, int> root_gen;
   for (int f = 0; f < nf; ++f) {
-    const int root = find(f);
-    auto it = root_gen.find(root);
-    if (it == root_gen.end()) {
-      it = root_gen.emplace(root, static_cast<int>(out.generators.size())).first;
-      out.generators.push_back({EntityKind::Face, {}});
-      out.boxes.emplace_back();
-    }
-    out.face_generator[f] = it->second;
-    out.generators[it->second].members.push_back(f);
-    out.boxes[it->second].extend(model.faces[f].bbox);
+    out.face_generator[f] = static_cast<int>(out.generators.size());
+    out.generators.push_back({EntityKind::Face, {f}});
+    out.boxes.push_back(model.faces[f].bbox);
   }
   out.edge_generator.assign(model.edges.size(), -1);
   for (size_t e = 0; e < model.edges.size(); ++e) {

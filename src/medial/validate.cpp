@@ -12,7 +12,8 @@ MedialCheck check_medial(const MedialObject& mo, const geometry::ExactGeometry& 
   for (size_t i = 0; i < mo.points.size(); i += stride) {
     const MedialPoint& p = mo.points[i];
     const double d = exact.distance_to_boundary(p.position);
-    out.max_radius_error = std::max(out.max_radius_error, std::abs(d - p.radius) / diagonal);
+    const double err = std::abs(d - p.radius) / diagonal;
+    if (err > out.max_radius_error) out.max_radius_error = err, out.worst_point = static_cast<int>(i);
     for (const Touch& t : p.touches) {
       out.max_touch_length_error = std::max(out.max_touch_length_error, std::abs(t.vector.norm() - p.radius) / diagonal);
       if (check_entities)

@@ -11,6 +11,7 @@ struct MedialCheck {
   double max_touch_length_error = 0;  ///< max | |t| - r | / diagonal
   double max_touch_entity_error = 0;  ///< max dist(p + t, entity) / diagonal (only if asked)
   int checked = 0;               ///< number of points checked
+  int worst_point = -1;          ///< index of the point with the largest radius error
 };
 
 /// \brief Measures every medial point (or every `stride`-th when stride > 1).

@@ -86,18 +86,21 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
       double min_cos = 1;
       for (int a = 0; a < 4; ++a)
         for (int b = a + 1; b < 4; ++b) min_cos = std::min(min_cos, (s[a]->p - c).normalized().dot((s[b]->p - c).normalized()));
-      if (min_cos > -0.5) continue;  // spread under 120 degrees: an ordinary flat cell
+      if (min_cos > 0.5) continue;  // spread under 60 degrees: an ordinary flat cell
       const auto own = refiner.contact(gset[0], c);
-      if (!own || std::abs(own->distance - R) > 0.1 * R) continue;
+      // No foot at all: the projection has infinitely many (the centre of a sphere).
+      if (own && (own->behind || std::abs(own->distance - R) > 0.1 * R)) continue;
+      const double own_d = own ? own->distance : R;
       bool closer = false;
       for (int o = 0; o < static_cast<int>(gens.generators.size()) && !closer; ++o) {
         if (o == gset[0]) continue;
         const auto ct = refiner.contact(o, c);
-        closer = ct && ct->distance < own->distance * (1 - 1e-3);
+        closer = ct && ct->distance < own_d * (1 - 1e-3);
       }
       if (closer) continue;
-      auto& d = degenerate[own->entity.index];
-      d.face = FaceId(own->entity.index);
+      const int face = own ? own->entity.index : g.members[0];
+      auto& d = degenerate[face];
+      d.face = FaceId(face);
       if (d.count++ == 0) d.example = c;
       continue;
     }
