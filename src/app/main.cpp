@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     std::cerr << "medialhex: error: " << e.what() << "\n";
     return 3;
   } catch (const mhx::StageError& e) {
-    std::cerr << "medialhex: error: " << e.what() << "\n";
+    std::cerr << "medialhex: error: " << input << ": " << e.what() << "\n";
     return 4;
   } catch (const std::exception& e) {
     std::cerr << "medialhex: internal error: " << e.what() << "\n";

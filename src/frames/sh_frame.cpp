@@ -186,7 +186,8 @@ double ascend(const SH9& a, Matrix3d& R) {
   return f;
 }
 
-bool unit_or_zero(const Vector3d& v, Vector3d& out) {
+/// \brief out = v / |v| and true, or false if v is zero or not finite.
+bool normalize_nonzero(const Vector3d& v, Vector3d& out) {
   const double n = v.stableNorm();
   if (!(n > 0.0) || !std::isfinite(n)) return false;
   out = v / n;
@@ -320,7 +321,7 @@ SH9 project_to_frame(const SH9& a) { return sh_from_rotation(rotation_from_sh(a)
 
 SH9 nearest_frame_with_axis(const SH9& a, const Vector3d& n) {
   Vector3d u;
-  if (!unit_or_zero(n, u)) return project_to_frame(a);
+  if (!normalize_nonzero(n, u)) return project_to_frame(a);
   const Matrix3d Q = rotation_taking_z_to(u);  // Q e_z = +-u
   const SH9 b = sh_rotate(Q.transpose(), a);   // the axis now along z
   const double theta = std::atan2(b[0], b[8]) / 4;
@@ -331,7 +332,7 @@ SH9 nearest_frame_with_axis(const SH9& a, const Vector3d& n) {
 
 SH9 frame_with_axis(const Vector3d& n) {
   Vector3d u;
-  if (!unit_or_zero(n, u)) return sh_reference_frame();
+  if (!normalize_nonzero(n, u)) return sh_reference_frame();
   return sh_from_rotation(rotation_taking_z_to(u));
 }
 
@@ -345,11 +346,11 @@ SH9 average_frames(const std::vector<SH9>& frames) {
 
 SH9 fit_frame_per_vector(const Vector3d& ti, const std::vector<Vector3d>& others, double collinear_sin) {
   Vector3d e1;
-  if (!unit_or_zero(ti, e1)) return sh_reference_frame();
+  if (!normalize_nonzero(ti, e1)) return sh_reference_frame();
   std::vector<Vector3d> units;
   for (const Vector3d& o : others) {
     Vector3d u;
-    if (unit_or_zero(o, u)) units.push_back(u);
+    if (normalize_nonzero(o, u)) units.push_back(u);
   }
   SH9 out;
   if (!fit_unit(e1, units, units.size(), collinear_sin, out)) return frame_with_axis(e1);
@@ -360,7 +361,7 @@ SH9 fit_frame_to_vectors(const std::vector<Vector3d>& t, double collinear_sin) {
   std::vector<Vector3d> units;
   for (const Vector3d& v : t) {
     Vector3d u;
-    if (unit_or_zero(v, u)) units.push_back(u);
+    if (normalize_nonzero(v, u)) units.push_back(u);
   }
   if (units.empty()) return sh_reference_frame();
   // Eq. (1) for every vector; a vector with no non-collinear partner (only possible when all are

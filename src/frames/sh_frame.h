@@ -54,8 +54,9 @@ SH9 sh_from_rotation(const Eigen::Matrix3d& R);
 /// (one of the 24 equivalent answers). The zero vector gives the identity.
 Eigen::Matrix3d rotation_from_sh(const SH9& a);
 
-/// \brief The unit-norm frame nearest to a (maximises <a, frame>), by Newton ascent on the
-/// rotation group from a fixed set of deterministic seeds. The zero vector gives the reference.
+/// \brief The unit-norm frame nearest to a (maximises <a, frame>): screens a fixed grid of axis
+/// directions with the closed form of nearest_frame_with_axis, then runs Newton ascents on the
+/// rotation group from the best 3 distinct seeds. Deterministic. Zero gives the reference.
 SH9 project_to_frame(const SH9& a);
 
 /// \brief Closed-form nearest frame to a among the frames having one axis along unit vector n.

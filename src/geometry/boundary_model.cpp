@@ -207,7 +207,9 @@ BoundaryModel build_boundary_model(const Solid& solid, const BoundaryParams& par
       bf.plane_normal = n;
       bf.plane_point = vec(pl.Location());
     }
-    TopTools_IndexedMapOfShape fe, fv;
+    TopTools_IndexedMapOfShape fe, fv, fw;
+    TopExp::MapShapes(face, TopAbs_WIRE, fw);
+    bf.loops = fw.Extent();
     TopExp::MapShapes(face, TopAbs_EDGE, fe);
     TopExp::MapShapes(face, TopAbs_VERTEX, fv);
     for (int k = 1; k <= fe.Extent(); ++k) bf.edges.emplace_back(emap.FindIndex(fe(k)) - 1);

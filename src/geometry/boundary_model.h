@@ -29,6 +29,7 @@ struct BoundaryFace {
   Box3 bbox;                    ///< axis-aligned bounding box
   std::vector<EdgeId> edges;    ///< bounding edges (each once, seams included)
   std::vector<VertexId> vertices;
+  int loops = 1;                ///< number of boundary wires (1 + number of holes)
   Vec3 plane_normal = Vec3::Zero();  ///< outward unit normal (planes only)
   Vec3 plane_point = Vec3::Zero();   ///< a point of the plane (planes only)
 };

@@ -14,6 +14,9 @@
 #include <STEPControl_Reader.hxx>
 #include <ShapeFix_Shape.hxx>
 #include <ShapeFix_Solid.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -70,6 +73,8 @@ TopoDS_Shape load_builtin(const std::string& spec) {
 
 TopoDS_Shape read_file(const std::string& path) {
   namespace fs = std::filesystem;
+  // OpenCASCADE's readers print their own diagnostics; medialhex reports one line instead.
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError("file not found");
   if (fs::is_directory(path, ec)) throw InputError("is a directory, not a CAD file");
@@ -164,7 +169,10 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
   } catch (const InputError& e) {
     throw InputError(spec + ": " + e.what());
   } catch (const Standard_Failure& e) {
-    throw InputError(spec + ": OpenCASCADE failed to read it: " + std::string(e.GetMessageString()));
+    std::string why = e.GetMessageString() ? e.GetMessageString() : "";
+    if (why.empty()) why = e.DynamicType()->Name();
+    throw InputError(spec + (builtin ? ": OpenCASCADE could not build it (dimensions too small or inconsistent?): "
+                                     : ": OpenCASCADE failed to read it: ") + why);
   }
 }
 

@@ -85,6 +85,9 @@ struct VoronoiResult {
   int cells = 0;                                ///< finite Delaunay cells
 };
 
+/// Bare Delaunay triangulation of the sample points (for benchmarks); returns the cell count.
+std::size_t delaunay_cells(const std::vector<Sample>& samples);
+
 /// Delaunay of the samples, candidate cells refined with `refiner`, facets collected.
 VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens, const Refiner& refiner,
                              const geometry::BoundaryModel& model, const Context& ctx);

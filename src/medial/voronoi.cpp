@@ -37,6 +37,15 @@ bool inside_vote(const Vec3& c, double R, const std::array<const Sample*, 4>& s)
 
 }  // namespace
 
+std::size_t delaunay_cells(const std::vector<Sample>& samples) {
+  std::vector<std::pair<Point, int>> pts;
+  pts.reserve(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i)
+    pts.emplace_back(Point(samples[i].p.x(), samples[i].p.y(), samples[i].p.z()), static_cast<int>(i));
+  Delaunay dt(pts.begin(), pts.end());
+  return dt.number_of_finite_cells();
+}
+
 VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens, const Refiner& refiner,
                              const geometry::BoundaryModel& model, const Context& ctx) {
   VoronoiResult out;

@@ -141,7 +141,9 @@ TEST(ShBasis, PinnedOrderingAndSigns) {
   const SH9 bz = sh_basis(Vector3d::UnitZ());
   EXPECT_NEAR(bz[4], 3.0 / (2.0 * std::sqrt(kPi)), 1e-14);
   for (int i = 0; i < 9; ++i) {
-    if (i != 4) EXPECT_NEAR(bz[i], 0.0, 1e-14);
+    if (i != 4) {
+      EXPECT_NEAR(bz[i], 0.0, 1e-14);
+    }
   }
   const double c44 = (3.0 / 16.0) * std::sqrt(35.0 / kPi);
   for (double phi : {0.1, 0.7, 2.0}) {
@@ -276,9 +278,12 @@ TEST(ShProjection, AtLeastAsGoodAsBruteForceOnArbitraryVectors) {
   std::mt19937 rng(9);
   std::vector<SH9> samples;
   for (int i = 0; i < 20000; ++i) samples.push_back(sh_from_rotation(random_rotation(rng)));
-  for (int i = 0; i < 40; ++i) {
+  // Random vectors, frames plus large noise, and sums of two frames (averages in fitting), the
+  // hardest case: their objective has several local maxima of nearly equal value.
+  for (int i = 0; i < 900; ++i) {
     SH9 a = random_sh(rng);
-    if (i % 2) a += 2.0 * sh_from_rotation(random_rotation(rng));  // partly frame-like
+    if (i % 3 == 1) a += sh_from_rotation(random_rotation(rng));
+    if (i % 3 == 2) a = sh_from_rotation(random_rotation(rng)) + sh_from_rotation(random_rotation(rng));
     const SH9 p = project_to_frame(a);
     EXPECT_TRUE(is_valid_frame(p, 1e-12));
     double best = -1e9;

@@ -1,0 +1,63 @@
+// Benchmarks of stage 2: the whole medial stage against the bare CGAL Delaunay triangulation of
+// the same boundary samples (the bar: at most 2x), per model at default density.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "geometry/geometry.h"
+#include "medial/medial.h"
+#include "medial/medial_internal.h"
+
+using namespace mhx;
+
+namespace {
+
+struct Fixture {
+  geometry::Solid solid;
+  geometry::BoundaryModel model;
+  std::unique_ptr<geometry::ExactGeometry> exact;
+  std::vector<medial::detail::Sample> samples;  ///< at the spacing the medial stage settles on
+};
+
+const Fixture& fixture(const std::string& input) {
+  static std::map<std::string, Fixture> cache;
+  auto it = cache.find(input);
+  if (it != cache.end()) return it->second;
+  Fixture f;
+  f.solid = geometry::load_solid(input);
+  f.model = geometry::build_boundary_model(f.solid);
+  f.exact = std::make_unique<geometry::ExactGeometry>(f.solid, f.model);
+  const auto mo = medial::compute_medial_object(f.model, *f.exact, {});
+  const auto gens = medial::detail::make_generators(f.model);
+  f.samples = medial::detail::sample_boundary(f.model, *f.exact, gens, mo.spacing, 1);
+  return cache.emplace(input, std::move(f)).first->second;
+}
+
+std::string input_of(int i) {
+  static const std::vector<std::string> inputs = {
+      "builtin:box", "builtin:l_bracket", "builtin:plate_holes",
+      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s01o_cube.step",
+      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s07o_notch.step",
+      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/i10o_simp.step"};
+  return inputs[i];
+}
+
+void BM_Delaunay(benchmark::State& state) {
+  const Fixture& f = fixture(input_of(static_cast<int>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(medial::detail::delaunay_cells(f.samples));
+  state.SetLabel(input_of(static_cast<int>(state.range(0))));
+  state.counters["samples"] = static_cast<double>(f.samples.size());
+}
+
+void BM_MedialStage(benchmark::State& state) {
+  const Fixture& f = fixture(input_of(static_cast<int>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(medial::compute_medial_object(f.model, *f.exact, {}));
+  state.SetLabel(input_of(static_cast<int>(state.range(0))));
+  state.counters["samples"] = static_cast<double>(f.samples.size());
+}
+
+}  // namespace
+
+BENCHMARK(BM_Delaunay)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MedialStage)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_MAIN();

@@ -1,0 +1,153 @@
+// The medialhex command line: outputs and report keys, bad input (one line, non-zero exit,
+// nothing written), determinism of the written files.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / "mhx_cli";
+  fs::create_directories(dir);
+  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
+  const std::string cmd = std::string(MEDIALHEX_BINARY) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("mhx_cli_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+/// Lines of stderr that are errors (progress lines start with "[medialhex]").
+std::vector<std::string> error_lines(const std::string& err) {
+  std::vector<std::string> lines;
+  std::istringstream is(err);
+  for (std::string l; std::getline(is, l);)
+    if (l.rfind("[medialhex]", 0) != 0 && !l.empty()) lines.push_back(l);
+  return lines;
+}
+
+nlohmann::json without_times(nlohmann::json j) {
+  j.erase("time");
+  return j;
+}
+
+}  // namespace
+
+TEST(Cli, MedialWritesFilesAndReportKeys) {
+  const fs::path out = fresh_dir("box");
+  const Result r = run("medial builtin:box -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"boundary.vtu", "medial_surfaces.vtu", "medial_edges.vtu", "medial_vertices.vtu",
+                        "touching_vectors.vtu", "report.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  for (const char* k : {"faces", "edges", "vertices", "concave_edges"}) EXPECT_TRUE(rep["boundary"].contains(k)) << k;
+  for (const char* k : {"surfaces", "edges", "vertices", "points", "max_radius_error"})
+    EXPECT_TRUE(rep["medial"].contains(k)) << k;
+  EXPECT_TRUE(rep["time"].contains("medial_s"));
+  EXPECT_EQ(rep["medial"]["surfaces"], 13);
+  EXPECT_EQ(rep["boundary"]["faces"], 6);
+  // The VTU files are well-formed enough to carry their declared sizes.
+  const std::string vtu = slurp(out / "medial_surfaces.vtu");
+  EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"radius\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"surface_id\""), std::string::npos);
+  // Progress was shown.
+  EXPECT_NE(r.err.find("[medialhex]"), std::string::npos);
+}
+
+TEST(Cli, ModelsListsEveryBuiltinWithParameters) {
+  const Result r = run("models");
+  ASSERT_EQ(r.code, 0);
+  for (const char* m : {"box", "long_prism", "short_prism", "plate_holes", "half_disc", "disc", "block_hole",
+                        "l_bracket", "plate_boss"})
+    EXPECT_NE(r.out.find(std::string("builtin:") + m), std::string::npos) << m;
+  EXPECT_NE(r.out.find("lx=6"), std::string::npos);
+}
+
+TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
+  const fs::path tmp = fs::temp_directory_path();
+  std::ofstream(tmp / "mhx_empty.step").close();
+  std::ofstream(tmp / "mhx_garbage.step") << "ISO-10303-21;\nnonsense\n";
+  const std::string models = MEDIALHEX_MODELS_DIR;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"/no/such/file.step", "file not found"},
+      {(tmp / "mhx_empty.step").string(), "empty"},
+      {(tmp / "mhx_garbage.step").string(), "STEP"},
+      {models + "/bad/open_shell.step", "open shell"},
+      {models + "/bad/two_solids.step", "2 solids"},
+      {models + "/bad/one_face.step", "no solid"},
+      {"builtin:nosuch", "unknown built-in model"},
+      {"builtin:box:lx=0", "positive"},
+      {"builtin:box:wrong=1", "no parameter"},
+      {models + "/hexme/s17o_sphere.step", "degenerate"},
+  };
+  for (const auto& [input, what] : cases) {
+    const fs::path out = fresh_dir("bad");
+    const Result r = run("medial " + input + " -o " + out.string());
+    EXPECT_NE(r.code, 0) << input;
+    const auto lines = error_lines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << input << ":\n" << r.err;
+    EXPECT_NE(lines[0].find(input), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find(what), std::string::npos) << lines[0];
+    EXPECT_FALSE(fs::exists(out)) << input;
+    // No temporary folder left beside it either.
+    for (const auto& e : fs::directory_iterator(out.parent_path()))
+      EXPECT_EQ(e.path().filename().string().find(".mhx_cli_bad.tmp"), std::string::npos);
+  }
+}
+
+TEST(Cli, FailedRunKeepsThePreviousOutput) {
+  const fs::path out = fresh_dir("keep");
+  ASSERT_EQ(run("medial builtin:box -q -o " + out.string()).code, 0);
+  const std::string before = slurp(out / "report.json");
+  EXPECT_NE(run("medial builtin:nosuch -q -o " + out.string()).code, 0);
+  EXPECT_EQ(slurp(out / "report.json"), before);
+}
+
+TEST(Cli, SameInputGivesSameFiles) {
+  const fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b");
+  ASSERT_EQ(run("medial builtin:plate_boss -q -o " + a.string()).code, 0);
+  ASSERT_EQ(run("medial builtin:plate_boss -q -o " + b.string()).code, 0);
+  for (const char* f : {"boundary.vtu", "medial_surfaces.vtu", "medial_edges.vtu", "medial_vertices.vtu",
+                        "touching_vectors.vtu"})
+    EXPECT_EQ(slurp(a / f), slurp(b / f)) << f;
+  EXPECT_EQ(without_times(nlohmann::json::parse(slurp(a / "report.json"))),
+            without_times(nlohmann::json::parse(slurp(b / "report.json"))));
+}
+
+TEST(Cli, UsageErrorsExitNonZero) {
+  EXPECT_NE(run("").code, 0);
+  EXPECT_NE(run("medial").code, 0);
+  EXPECT_NE(run("medial builtin:box").code, 0);  // no -o
+  EXPECT_NE(run("medial builtin:box -o /tmp/x --spacing 7").code, 0);
+}

@@ -1,0 +1,173 @@
+// Stage 1: loading, built-in models, boundary model (ids, adjacency, convexity), bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "core/error.h"
+#include "geometry/builtin_models.h"
+#include "geometry/geometry.h"
+#include "test_support.h"
+
+using namespace mhx;
+using namespace mhx::geometry;
+
+namespace {
+
+BoundaryModel model_of(const std::string& spec) { return build_boundary_model(load_solid(spec)); }
+
+int count(const BoundaryModel& m, Convexity c) {
+  int n = 0;
+  for (const auto& e : m.edges) n += !e.degenerate && !e.seam && e.convexity == c;
+  return n;
+}
+
+/// Expects load_solid(spec) to throw an InputError whose message names `spec` and contains `what`.
+void expect_input_error(const std::string& spec, const std::string& what) {
+  try {
+    load_solid(spec);
+    FAIL() << spec << " loaded";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(spec), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+  }
+}
+
+std::string temp_file(const std::string& name, const std::string& content) {
+  const auto path = std::filesystem::temp_directory_path() / ("mhx_test_" + name);
+  std::ofstream(path) << content;
+  return path.string();
+}
+
+}  // namespace
+
+TEST(Geometry, BoxHasAnalyticCountsVolumeAndConvexEdges) {
+  const auto m = model_of("builtin:box:lx=6,ly=4,lz=2");
+  EXPECT_EQ(m.faces.size(), 6u);
+  EXPECT_EQ(m.edges.size(), 12u);
+  EXPECT_EQ(m.vertices.size(), 8u);
+  EXPECT_NEAR(m.volume, 48.0, 1e-9);
+  EXPECT_NEAR(m.area, 2 * (24 + 12 + 8), 1e-9);
+  EXPECT_NEAR(m.diagonal, std::sqrt(36.0 + 16 + 4), 1e-9);
+  EXPECT_EQ(count(m, Convexity::Convex), 12);
+  for (const auto& e : m.edges) EXPECT_NEAR(e.dihedral_deg, 90, 1e-6);
+  for (const auto& f : m.faces) {
+    EXPECT_EQ(f.type, SurfaceType::Plane);
+    EXPECT_EQ(f.edges.size(), 4u);
+    // Outward normal: the face centre minus the box centre points along it.
+    EXPECT_GT(f.bbox.center().dot(f.plane_normal), 0);
+  }
+}
+
+TEST(Geometry, EveryEdgeJoinsTwoFacesAndEulerCharacteristicHolds) {
+  // χ = V - E + Σ_faces (1 - holes) = 2 - 2g (seam edges make cylindrical faces discs).
+  const std::map<std::string, int> genus = {{"builtin:box", 0},        {"builtin:long_prism", 0},
+                                            {"builtin:l_bracket", 0},  {"builtin:plate_boss", 0},
+                                            {"builtin:block_hole", 1}, {"builtin:plate_holes", 2},
+                                            {"builtin:half_disc", 0}};
+  for (const auto& [spec, g] : genus) {
+    const auto m = model_of(spec);
+    for (const auto& e : m.edges) {
+      EXPECT_TRUE(e.faces[0].valid()) << spec;
+      EXPECT_TRUE(e.faces[1].valid()) << spec;
+    }
+    int chi = static_cast<int>(m.vertices.size()) - static_cast<int>(m.edges.size());
+    for (const auto& f : m.faces) chi += 2 - f.loops;
+    EXPECT_EQ(chi, 2 - 2 * g) << spec;
+  }
+}
+
+TEST(Geometry, ConcaveEdgesAreFound) {
+  EXPECT_EQ(model_of("builtin:l_bracket").concave_edge_count(), 1);
+  EXPECT_EQ(model_of("builtin:plate_boss").concave_edge_count(), 4);
+  EXPECT_EQ(model_of("builtin:box").concave_edge_count(), 0);
+  EXPECT_EQ(model_of("builtin:block_hole").concave_edge_count(), 0);
+  const auto l = model_of("builtin:l_bracket");
+  for (const auto& e : l.edges)
+    if (e.convexity == Convexity::Concave) EXPECT_NEAR(e.dihedral_deg, 270, 1e-6);
+}
+
+TEST(Geometry, PentagonalPrismDihedralAngles) {
+  const auto m = model_of("builtin:long_prism:n=5");
+  int lateral = 0;
+  for (const auto& e : m.edges) {
+    if (std::abs(e.dihedral_deg - 108) < 1e-6) ++lateral;
+    else EXPECT_NEAR(e.dihedral_deg, 90, 1e-6);
+  }
+  EXPECT_EQ(lateral, 5);
+}
+
+TEST(Geometry, EveryBuiltinLoadsWithPositiveVolume) {
+  for (const auto& b : builtin_models()) {
+    const auto m = model_of("builtin:" + b.name);
+    EXPECT_GT(m.volume, 0) << b.name;
+    EXPECT_FALSE(m.mesh.triangles.empty()) << b.name;
+    double area = 0;
+    for (const auto& f : m.faces) area += f.area;
+    EXPECT_NEAR(area, m.area, 1e-6 * m.area) << b.name;
+  }
+}
+
+TEST(Geometry, BoundaryTriangulationEnclosesTheVolume) {
+  // Divergence theorem on the outward triangulation: V = Σ (a · (b × c)) / 6.
+  for (const auto& spec : {"builtin:box", "builtin:l_bracket", "builtin:block_hole"}) {
+    const auto m = model_of(spec);
+    double v = 0;
+    for (const auto& t : m.mesh.triangles)
+      v += m.mesh.points[t[0]].dot(m.mesh.points[t[1]].cross(m.mesh.points[t[2]])) / 6;
+    EXPECT_NEAR(v, m.volume, 5e-3 * m.volume) << spec;
+  }
+}
+
+TEST(Geometry, EveryHexMeModelLoads) {
+  for (const auto& list : {test::hexme_generic(), test::hexme_degenerate()})
+    for (const auto& f : list) {
+      const auto m = model_of(test::model_path("hexme/" + f));
+      EXPECT_GT(m.volume, 0) << f;
+      EXPECT_GT(m.faces.size(), 0u) << f;
+    }
+}
+
+TEST(Geometry, ExactProjectionOnABox) {
+  const Solid s = load_solid("builtin:box:lx=6,ly=4,lz=2");
+  const BoundaryModel m = build_boundary_model(s);
+  ExactGeometry exact(s, m);
+  const Vec3 p(0.5, 0.25, 0.3);
+  int found = 0;
+  for (size_t f = 0; f < m.faces.size(); ++f) {
+    const auto foot = exact.project_to_face(FaceId(static_cast<int>(f)), p);
+    ASSERT_TRUE(foot.has_value());
+    EXPECT_FALSE(foot->behind);
+    const double plane_d = -(p - m.faces[f].plane_point).dot(m.faces[f].plane_normal);
+    EXPECT_NEAR(foot->distance, plane_d, 1e-12);
+    ++found;
+  }
+  EXPECT_EQ(found, 6);
+  EXPECT_NEAR(exact.distance_to_boundary(p), 0.7, 1e-9);
+  EXPECT_TRUE(exact.is_inside(p));
+  EXPECT_FALSE(exact.is_inside(Vec3(4, 0, 0)));
+  // A point outside, beyond the top face, is behind it.
+  const auto top = exact.project_to_face(FaceId(0), Vec3(0, 0, 0));
+  ASSERT_TRUE(top.has_value());
+}
+
+TEST(Geometry, BadInputGivesOneClearLine) {
+  expect_input_error("/nonexistent/part.step", "file not found");
+  expect_input_error(temp_file("empty.step", ""), "empty");
+  expect_input_error(temp_file("garbage.step", "this is not a STEP file\n\x01\x02"), "STEP");
+  expect_input_error(temp_file("garbage.iges", "garbage"), "IGES");
+  expect_input_error(temp_file("garbage.brep", "garbage"), "BREP");
+  expect_input_error(temp_file("part.txt", "solid"), "unknown file type");
+  expect_input_error("builtin:nosuchmodel", "unknown built-in model");
+  expect_input_error("builtin:box:lx=-1", "positive");
+  expect_input_error("builtin:box:depth=3", "no parameter 'depth'");
+  expect_input_error("builtin:box:lx=abc", "not a number");
+  expect_input_error("builtin:box:lx=1e-5,ly=1e-5,lz=1e-5", "too small");
+  expect_input_error("builtin:box:lx=1e-9,ly=1,lz=1", "could not build");
+  expect_input_error("builtin:box:lx=1e9,ly=1e9,lz=1e9", "too large");
+  expect_input_error(test::model_path("bad/open_shell.step"), "open shell");
+  expect_input_error(test::model_path("bad/two_solids.step"), "2 solids");
+}

@@ -1,0 +1,213 @@
+// Stage 2: the medial object. Analytic topology (box, prisms, plates) and invariants on every
+// built-in and HexMe model: radius = exact distance to the boundary, touching vectors of
+// length radius ending on the entity they name, planar bisectors planar, determinism.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <set>
+
+#include "core/error.h"
+#include "geometry/geometry.h"
+#include "medial/validate.h"
+#include "test_support.h"
+
+using namespace mhx;
+using namespace mhx::medial;
+using mhx::test::medial_run;
+
+namespace {
+
+/// The boundary faces a medial edge or vertex touches (via its generators).
+std::set<int> faces_of(const MedialObject& mo, const std::vector<int>& generators) {
+  std::set<int> faces;
+  for (int g : generators)
+    if (mo.generators[g].kind == EntityKind::Face) faces.insert(mo.generators[g].members[0]);
+  return faces;
+}
+
+bool is_planar_model(const geometry::BoundaryModel& b) {
+  for (const auto& f : b.faces)
+    if (f.type != geometry::SurfaceType::Plane) return false;
+  return true;
+}
+
+/// Largest distance of a sheet's points from their least-squares plane.
+double plane_fit_residual(const MedialObject& mo, const MedialSurface& s) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int p : s.points) c += mo.points[p].position;
+  c /= static_cast<double>(s.points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int p : s.points) {
+    const Eigen::Vector3d d = mo.points[p].position - c;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d n = eig.eigenvectors().col(0);
+  double worst = 0;
+  for (int p : s.points) worst = std::max(worst, std::abs((mo.points[p].position - c).dot(n)));
+  return worst;
+}
+
+void check_invariants(const std::string& input) {
+  SCOPED_TRACE(input);
+  const auto& run = medial_run(input);
+  const auto& mo = run.medial;
+  const auto& b = run.boundary;
+  ASSERT_GT(mo.surfaces.size(), 0u);
+  const double tol = is_planar_model(b) ? 1e-3 : 5e-3;
+  // Every point against BRepExtrema (run_medial checks them all).
+  EXPECT_LE(run.report["medial"]["max_radius_error"].get<double>(), tol);
+  EXPECT_EQ(run.report["medial"]["checked_points"].get<int>(), static_cast<int>(mo.points.size()));
+  // Touching vectors end on the entity they name (a subsample: BRepExtrema per entity is slow).
+  geometry::ExactGeometry exact(run.solid, b);
+  const int stride = std::max<int>(1, static_cast<int>(mo.points.size()) / 400);
+  const MedialCheck c = check_medial(mo, exact, b.diagonal, stride, true);
+  EXPECT_LE(c.max_touch_length_error, tol);
+  EXPECT_LE(c.max_touch_entity_error, tol);
+  EXPECT_LE(c.max_radius_error, tol);
+  for (const auto& p : mo.points) {
+    EXPECT_GE(p.touches.size(), 2u);
+    EXPECT_GT(p.radius, 0);
+  }
+  // Sheets between two planar faces lie in their bisector plane.
+  for (size_t s = 0; s < mo.surfaces.size(); ++s) {
+    const auto& surf = mo.surfaces[s];
+    const auto& ga = mo.generators[surf.generators[0]];
+    const auto& gb = mo.generators[surf.generators[1]];
+    const bool planar = ga.kind == EntityKind::Face && gb.kind == EntityKind::Face &&
+                        b.faces[ga.members[0]].type == geometry::SurfaceType::Plane &&
+                        b.faces[gb.members[0]].type == geometry::SurfaceType::Plane;
+    if (planar) EXPECT_LE(plane_fit_residual(mo, surf) / b.diagonal, 1e-3) << "surface " << s;
+    // Every point of a sheet touches both of the sheet's generators.
+    for (int p : surf.points) {
+      std::set<EntityRef> ents;
+      for (const auto& t : mo.points[p].touches) ents.insert(t.entity);
+      for (const auto* g : {&ga, &gb}) {
+        const EntityRef e{g->kind, g->members[0]};
+        EXPECT_TRUE(ents.count(e)) << "surface " << s << " point " << p;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST(MedialTopology, BoxHas13Surfaces12Edges4Vertices) {
+  const auto& mo = medial_run("builtin:box:lx=6,ly=4,lz=2").medial;
+  EXPECT_EQ(mo.surfaces.size(), 13u);
+  EXPECT_EQ(mo.edges.size(), 12u);
+  ASSERT_EQ(mo.vertices.size(), 4u);
+  for (const auto& v : mo.vertices) {
+    EXPECT_EQ(faces_of(mo, v.generators).size(), 4u);
+    EXPECT_NEAR(mo.points[v.point].radius, 1.0, 1e-9);
+    // At (±2, ±1, 0): touching top, bottom and the two nearest sides.
+    const auto& p = mo.points[v.point].position;
+    EXPECT_NEAR(std::abs(p.x()), 2.0, 1e-9);
+    EXPECT_NEAR(std::abs(p.y()), 1.0, 1e-9);
+    EXPECT_NEAR(p.z(), 0.0, 1e-9);
+  }
+  for (const auto& e : mo.edges) EXPECT_EQ(e.generators.size(), 3u);
+}
+
+TEST(MedialTopology, LongTriangularPrismHasAnAxialEdgeTouchingThreeSides) {
+  const auto& run = medial_run("builtin:long_prism:n=3,radius=1,length=6");
+  const auto& mo = run.medial;
+  EXPECT_EQ(mo.surfaces.size(), 9u);
+  EXPECT_EQ(mo.edges.size(), 7u);
+  EXPECT_EQ(mo.vertices.size(), 2u);
+  int axial = 0;
+  for (const auto& e : mo.edges) {
+    bool on_axis = true;
+    for (int p : e.polyline) {
+      const auto& x = mo.points[p].position;
+      on_axis = on_axis && std::hypot(x.x(), x.y()) < 1e-6;
+    }
+    if (!on_axis) continue;
+    ++axial;
+    const auto faces = faces_of(mo, e.generators);
+    EXPECT_EQ(faces.size(), 3u);
+    for (int f : faces) EXPECT_LT(std::abs(run.boundary.faces[f].plane_normal.z()), 1e-9) << "a side face";
+    // Inradius of a triangle with circumradius 1 is 1/2.
+    for (int p : e.polyline) EXPECT_NEAR(mo.points[p].radius, 0.5, 1e-9);
+    EXPECT_GT(e.length, 6 - 2 * 0.5 - 1e-6);
+  }
+  EXPECT_EQ(axial, 1);
+}
+
+TEST(MedialTopology, ThinPlateHasOneMidSurfaceBetweenItsLargeFaces) {
+  const auto& run = medial_run("builtin:box:lx=10,ly=8,lz=0.5");
+  const auto& mo = run.medial;
+  int mid = 0;
+  for (const auto& s : mo.surfaces) {
+    const auto& fa = run.boundary.faces[mo.generators[s.generators[0]].members[0]];
+    const auto& fb = run.boundary.faces[mo.generators[s.generators[1]].members[0]];
+    if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
+      ++mid;
+      for (int p : s.points) EXPECT_NEAR(mo.points[p].position.z(), 0.0, 1e-9);
+      // The mid-surface spans the plate but for a band of width = half thickness at the rim.
+      EXPECT_NEAR(s.area, (10 - 0.5) * (8 - 0.5), 0.1 * 9.5 * 7.5);
+    }
+  }
+  EXPECT_EQ(mid, 1);
+  EXPECT_EQ(mo.surfaces.size(), 13u);
+}
+
+TEST(MedialTopology, DiscAndPlateWithHoles) {
+  const auto& disc = medial_run("builtin:disc").medial;
+  EXPECT_EQ(disc.surfaces.size(), 3u);
+  EXPECT_EQ(disc.edges.size(), 1u);
+  EXPECT_EQ(disc.vertices.size(), 0u);
+  const auto& holes = medial_run("builtin:plate_holes").medial;
+  EXPECT_EQ(holes.surfaces.size(), 7u);  // mid-surface, 2 at the rim, 2 per hole
+  EXPECT_EQ(holes.edges.size(), 3u);     // the rim circle and one circle per hole
+}
+
+TEST(MedialTopology, PentagonalPrismAxisIsOneEdgeTouchingFiveFaces) {
+  const auto& mo = medial_run("builtin:long_prism:n=5").medial;
+  int five = 0;
+  for (const auto& e : mo.edges) five += faces_of(mo, e.generators).size() == 5;
+  EXPECT_EQ(five, 1);
+  EXPECT_EQ(mo.vertices.size(), 2u);
+  for (const auto& v : mo.vertices) EXPECT_EQ(faces_of(mo, v.generators).size(), 6u);
+}
+
+TEST(MedialTopology, CubeCentreIsOneVertexTouchingSixFaces) {
+  const auto& mo = medial_run(test::model_path("hexme/s01o_cube.step")).medial;
+  ASSERT_EQ(mo.vertices.size(), 1u);
+  EXPECT_EQ(faces_of(mo, mo.vertices[0].generators).size(), 6u);
+  EXPECT_EQ(mo.surfaces.size(), 12u);
+  EXPECT_EQ(mo.edges.size(), 8u);
+}
+
+class BuiltinInvariants : public ::testing::TestWithParam<std::string> {};
+TEST_P(BuiltinInvariants, RadiusTouchingVectorsPlanarity) { check_invariants(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Medial, BuiltinInvariants, ::testing::ValuesIn(test::builtin_specs()));
+
+class HexMeInvariants : public ::testing::TestWithParam<std::string> {};
+TEST_P(HexMeInvariants, RadiusTouchingVectorsPlanarity) { check_invariants(test::model_path("hexme/" + GetParam())); }
+INSTANTIATE_TEST_SUITE_P(Medial, HexMeInvariants, ::testing::ValuesIn(test::hexme_generic()));
+
+class HexMeDegenerate : public ::testing::TestWithParam<std::string> {};
+TEST_P(HexMeDegenerate, IsReportedAsDegenerate) {
+  try {
+    app::run_medial(test::model_path("hexme/" + GetParam()), {}, {});
+    FAIL() << "no error";
+  } catch (const StageError& e) {
+    EXPECT_EQ(e.stage, "medial");
+    EXPECT_NE(std::string(e.what()).find("degenerate"), std::string::npos) << e.what();
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Medial, HexMeDegenerate, ::testing::ValuesIn(test::hexme_degenerate()));
+
+TEST(Medial, IsDeterministic) {
+  for (const std::string spec : {"builtin:l_bracket", "builtin:half_disc"}) {
+    const auto a = app::run_medial(spec, {}, {});
+    const auto b = app::run_medial(spec, {}, {});
+    ASSERT_EQ(a.medial.points.size(), b.medial.points.size()) << spec;
+    for (size_t i = 0; i < a.medial.points.size(); ++i)
+      ASSERT_EQ(a.medial.points[i].position, b.medial.points[i].position) << spec;
+    ASSERT_EQ(a.medial.surfaces.size(), b.medial.surfaces.size());
+    for (size_t s = 0; s < a.medial.surfaces.size(); ++s)
+      EXPECT_EQ(a.medial.surfaces[s].triangles, b.medial.surfaces[s].triangles);
+  }
+}
