@@ -22,6 +22,7 @@
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 
+#include <limits>
 #include <memory>
 
 #include "core/error.h"
@@ -41,6 +42,8 @@ struct FaceQuery {
   gp_Pln pln;
   std::unique_ptr<GeomAPI_ProjectPointOnSurf> projector;
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
+  std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
+  gp_Dir plane_normal;                      ///< outward normal, planes only
 };
 
 struct EdgeQuery {
@@ -57,7 +60,14 @@ struct ExactGeometryImpl {
   std::vector<EdgeQuery> edges;
   std::vector<TopoDS_Vertex> vertices;
   double tol2d = 1e-9;
+  BRepExtrema_DistShapeShape boundary_distance;  ///< boundary loaded once; S1 set per query
+  std::vector<Box3> face_boxes, edge_boxes;
+  std::vector<Vec3> vertex_points;
 };
+
+namespace {
+double box_distance(const Box3& b, const Vec3& p) { return (p - p.cwiseMax(b.min()).cwiseMin(b.max())).norm(); }
+}  // namespace
 
 ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : impl_(std::make_unique<ExactGeometryImpl>()) {
   const TopoDS_Shape& shape = solid.impl().shape;
@@ -88,6 +98,13 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : i
       q.projector->Init(q.surface, u0 - du, u1 + du, v0 - dv, v1 + dv);
     }
     q.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(q.face, 1e-9);
+    q.normals = std::make_unique<BRepGProp_Face>(q.face);
+    if (q.plane) {
+      gp_Pnt tmp;
+      gp_Vec n;
+      q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
+      q.plane_normal = gp_Dir(n);
+    }
   }
   impl_->edges.resize(emap.Extent());
   for (int i = 1; i <= emap.Extent(); ++i) {
@@ -100,6 +117,31 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : i
     q.projector->Init(q.curve, q.first, q.last);
   }
   for (int i = 1; i <= vmap.Extent(); ++i) impl_->vertices.push_back(TopoDS::Vertex(vmap(i)));
+  impl_->boundary_distance.LoadS2(impl_->boundary);
+  const double pad = 1e-9 * model.diagonal;
+  for (const auto& f : model.faces) impl_->face_boxes.emplace_back(f.bbox.min().array() - pad, f.bbox.max().array() + pad);
+  for (const auto& e : model.edges) {
+    Box3 b;
+    for (const auto& p : e.polyline) b.extend(p);
+    // The polyline's chords may cut inside a curved edge: pad by the deflection they allow.
+    const double sag = e.polyline.size() > 1 ? 0.5 * (e.polyline[1] - e.polyline[0]).norm() : 0.0;
+    impl_->edge_boxes.emplace_back(b.min().array() - sag - pad, b.max().array() + sag + pad);
+  }
+  for (const auto& v : model.vertices) impl_->vertex_points.push_back(v.point);
+}
+
+double ExactGeometry::distance_to_boundary_fast(const Vec3& p) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& v : impl_->vertex_points) d = std::min(d, (p - v).norm());
+  for (size_t f = 0; f < impl_->faces.size(); ++f) {
+    if (box_distance(impl_->face_boxes[f], p) >= d) continue;
+    if (const auto foot = project_to_face(FaceId(static_cast<int>(f)), p)) d = std::min(d, foot->distance);
+  }
+  for (size_t e = 0; e < impl_->edges.size(); ++e) {
+    if (!impl_->edges[e].projector || box_distance(impl_->edge_boxes[e], p) >= d) continue;
+    if (const auto foot = project_to_edge(EdgeId(static_cast<int>(e)), p)) d = std::min(d, foot->distance);
+  }
+  return d;
 }
 
 ExactGeometry::~ExactGeometry() = default;
@@ -115,10 +157,11 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
     const double d = (p - xv).norm();
     if (best && best->distance <= d) return;
     // Only a foot whose outward normal points away from p is a touching point from inside.
-    BRepGProp_Face gf(q.face);
-    gp_Pnt tmp;
-    gp_Vec n;
-    gf.Normal(u, v, tmp, n);
+    gp_Vec n(q.plane_normal);
+    if (!q.plane) {
+      gp_Pnt tmp;
+      q.normals->Normal(u, v, tmp, n);
+    }
     const bool behind = d > 0 && n.Magnitude() > 0 && (p - xv).dot(Vec3(n.X(), n.Y(), n.Z())) > 0;
     best = Foot{xv, d, behind};
   };
@@ -162,17 +205,17 @@ Vec3 ExactGeometry::face_normal(FaceId f, const Vec3& p) const {
     if (q.projector->NbPoints() == 0) return Vec3::Zero();
     q.projector->LowerDistanceParameters(u, v);
   }
-  BRepGProp_Face gf(q.face);
   gp_Pnt tmp;
   gp_Vec n;
-  gf.Normal(u, v, tmp, n);
+  q.normals->Normal(u, v, tmp, n);
   const double len = n.Magnitude();
   return len > 0 ? Vec3(n.X() / len, n.Y() / len, n.Z() / len) : Vec3::Zero();
 }
 
 double ExactGeometry::distance_to_boundary(const Vec3& p) const {
-  BRepExtrema_DistShapeShape dss(BRepBuilderAPI_MakeVertex(pnt(p)).Vertex(), impl_->boundary);
-  if (!dss.IsDone() || dss.NbSolution() == 0) return -1;
+  BRepExtrema_DistShapeShape& dss = impl_->boundary_distance;
+  dss.LoadS1(BRepBuilderAPI_MakeVertex(pnt(p)).Vertex());
+  if (!dss.Perform() || dss.NbSolution() == 0) return -1;
   return dss.Value();
 }
 

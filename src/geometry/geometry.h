@@ -70,6 +70,9 @@ class ExactGeometry {
   Vec3 face_normal(FaceId f, const Vec3& p) const;
   /// Distance from p to the whole boundary, by OpenCASCADE's BRepExtrema (slow, exact).
   double distance_to_boundary(const Vec3& p) const;
+  /// The same distance from exact projections onto every face, edge and vertex (critical
+  /// points inside faces and edges, and the vertices), culled by bounding boxes: fast.
+  double distance_to_boundary_fast(const Vec3& p) const;
   /// Distance from p to one boundary entity, by BRepExtrema (slow, exact; for validation).
   double distance_to_entity(EntityRef entity, const Vec3& p) const;
   /// Whether p is strictly inside the solid (OpenCASCADE's classifier; slow).

@@ -6,12 +6,12 @@
 namespace mhx::medial {
 
 MedialCheck check_medial(const MedialObject& mo, const geometry::ExactGeometry& exact, double diagonal, int stride,
-                         bool check_entities) {
+                         bool check_entities, bool brep_extrema) {
   MedialCheck out;
   stride = std::max(1, stride);
   for (size_t i = 0; i < mo.points.size(); i += stride) {
     const MedialPoint& p = mo.points[i];
-    const double d = exact.distance_to_boundary(p.position);
+    const double d = brep_extrema ? exact.distance_to_boundary(p.position) : exact.distance_to_boundary_fast(p.position);
     const double err = std::abs(d - p.radius) / diagonal;
     if (err > out.max_radius_error) out.max_radius_error = err, out.worst_point = static_cast<int>(i);
     for (const Touch& t : p.touches) {

@@ -14,8 +14,10 @@ struct MedialCheck {
   int worst_point = -1;          ///< index of the point with the largest radius error
 };
 
-/// \brief Measures every medial point (or every `stride`-th when stride > 1).
+/// \brief Measures every medial point (or every `stride`-th when stride > 1). With `brep_extrema`
+/// the distances come from BRepExtrema_DistShapeShape (slow); otherwise from exact projections
+/// onto every face, edge and vertex (ExactGeometry::distance_to_boundary_fast).
 MedialCheck check_medial(const MedialObject& mo, const geometry::ExactGeometry& exact, double diagonal,
-                         int stride = 1, bool check_entities = false);
+                         int stride = 1, bool check_entities = false, bool brep_extrema = false);
 
 }  // namespace mhx::medial

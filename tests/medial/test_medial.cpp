@@ -55,13 +55,13 @@ void check_invariants(const std::string& input) {
   const auto& b = run.boundary;
   ASSERT_GT(mo.surfaces.size(), 0u);
   const double tol = is_planar_model(b) ? 1e-3 : 5e-3;
-  // Every point against BRepExtrema (run_medial checks them all).
+  // Every point against exact projections on every boundary entity (run_medial checks them all).
   EXPECT_LE(run.report["medial"]["max_radius_error"].get<double>(), tol);
   EXPECT_EQ(run.report["medial"]["checked_points"].get<int>(), static_cast<int>(mo.points.size()));
   // Touching vectors end on the entity they name (a subsample: BRepExtrema per entity is slow).
   geometry::ExactGeometry exact(run.solid, b);
   const int stride = std::max<int>(1, static_cast<int>(mo.points.size()) / 400);
-  const MedialCheck c = check_medial(mo, exact, b.diagonal, stride, true);
+  const MedialCheck c = check_medial(mo, exact, b.diagonal, stride, true, /*brep_extrema=*/true);
   EXPECT_LE(c.max_touch_length_error, tol);
   EXPECT_LE(c.max_touch_entity_error, tol);
   EXPECT_LE(c.max_radius_error, tol);
