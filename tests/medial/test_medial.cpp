@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <iostream>
 #include <set>
 
 #include "core/error.h"
@@ -62,6 +63,8 @@ void check_invariants(const std::string& input) {
   geometry::ExactGeometry exact(run.solid, b);
   const int stride = std::max<int>(1, static_cast<int>(mo.points.size()) / 400);
   const MedialCheck c = check_medial(mo, exact, b.diagonal, stride, true, /*brep_extrema=*/true);
+  std::cout << input << ": radius error (BRepExtrema subsample) " << c.max_radius_error << ", touch end error "
+            << c.max_touch_entity_error << "\n";
   EXPECT_LE(c.max_touch_length_error, tol);
   EXPECT_LE(c.max_touch_entity_error, tol);
   EXPECT_LE(c.max_radius_error, tol);
@@ -77,7 +80,9 @@ void check_invariants(const std::string& input) {
     const bool planar = ga.kind == EntityKind::Face && gb.kind == EntityKind::Face &&
                         b.faces[ga.members[0]].type == geometry::SurfaceType::Plane &&
                         b.faces[gb.members[0]].type == geometry::SurfaceType::Plane;
-    if (planar) EXPECT_LE(plane_fit_residual(mo, surf) / b.diagonal, 1e-3) << "surface " << s;
+    if (planar) {
+      EXPECT_LE(plane_fit_residual(mo, surf) / b.diagonal, 1e-3) << "surface " << s;
+    }
     // Every point of a sheet touches both of the sheet's generators.
     for (int p : surf.points) {
       std::set<EntityRef> ents;
