@@ -24,6 +24,7 @@ Grid boundary_grid(const geometry::BoundaryModel& model) {
 Grid medial_surfaces_grid(const medial::MedialObject& mo) {
   Grid g;
   auto radius = scalar("radius"), sid = scalar("surface_id", true);
+  auto ga = scalar("generator_a", true), gb = scalar("generator_b", true);
   for (size_t s = 0; s < mo.surfaces.size(); ++s) {
     const auto& surf = mo.surfaces[s];
     const auto base = static_cast<std::int64_t>(g.points.size());
@@ -34,10 +35,12 @@ Grid medial_surfaces_grid(const medial::MedialObject& mo) {
     for (const auto& t : surf.triangles) {
       g.add_cell(VtkCell::Triangle, {base + t[0], base + t[1], base + t[2]});
       sid.values.push_back(static_cast<double>(s));
+      ga.values.push_back(surf.generators[0]);
+      gb.values.push_back(surf.generators[1]);
     }
   }
   g.point_data = {radius};
-  g.cell_data = {sid};
+  g.cell_data = {sid, ga, gb};
   return g;
 }
 

@@ -10,7 +10,8 @@ namespace mhx::io {
 
 /// Boundary triangulation; cell data face_id, face_type (SurfaceType as int).
 Grid boundary_grid(const geometry::BoundaryModel& model);
-/// Medial surfaces as triangles; point data radius; cell data surface_id.
+/// Medial surfaces as triangles; point data radius; cell data surface_id, generator_a/b
+/// (generator indices: faces first, in face-id order, then concave edges, then corners).
 Grid medial_surfaces_grid(const medial::MedialObject& mo);
 /// Medial edges as polylines; point data radius; cell data edge_id, touching (generator count).
 Grid medial_edges_grid(const medial::MedialObject& mo);

@@ -121,6 +121,16 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
     ball_vertex[i] = found;
     ball_point[i] = mv.point;
   }
+  // A cluster's balls may disagree on which near-coincident contacts merged: re-solve each
+  // medial vertex once with all the generators its balls touched.
+  for (auto& mv : mo.vertices) {
+    const Refined b = refiner.refine(mo.points[mv.point].position, mv.generators);
+    if (!b.valid || b.rank < 3) continue;
+    mo.points[mv.point] = to_point(b);
+    mv.generators = generators_of(b);
+    for (int g : b.merged)
+      if (!contains(mv.generators, g)) mv.generators.insert(std::upper_bound(mv.generators.begin(), mv.generators.end(), g), g);
+  }
   for (size_t i = 0; i < balls.size(); ++i)
     if (ball_point[i] < 0) {
       ball_point[i] = static_cast<int>(mo.points.size());
@@ -201,7 +211,9 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   for (const auto& f : vor.facets) {
     bool ok = true;
     for (int b : f.ring) {
-      const auto g = generators_of(balls[b]);
+      auto g = generators_of(balls[b]);
+      g.insert(g.end(), balls[b].merged.begin(), balls[b].merged.end());
+      std::sort(g.begin(), g.end());
       ok = ok && contains(g, f.ga) && contains(g, f.gb);
     }
     if (!ok) continue;
@@ -220,15 +232,30 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
     }
   }
   for (auto& [pair, tris] : sheet_tris) {
-    // Connected components through shared non-seam points.
+    // Connected components through shared points, and through points closer than 1.5 h:
+    // a sheet narrower than a few sample spacings comes out of the Voronoi diagram in strips.
     UnionFind uf(tris.size());
     std::map<int, int> first_tri;
     for (size_t t = 0; t < tris.size(); ++t)
       for (int p : tris[t]) {
-        if (mo.points[p].touches.size() > 2) continue;
         auto [it, fresh] = first_tri.emplace(p, static_cast<int>(t));
         if (!fresh) uf.unite(it->second, static_cast<int>(t));
       }
+    {
+      const double gap = 1.5 * h;
+      std::vector<std::pair<int, int>> byx(first_tri.begin(), first_tri.end());  // (point, triangle)
+      std::sort(byx.begin(), byx.end(), [&](const auto& a, const auto& b) {
+        return mo.points[a.first].position.x() < mo.points[b.first].position.x();
+      });
+      for (size_t a = 0; a < byx.size(); ++a)
+        for (size_t b = a + 1; b < byx.size(); ++b) {
+          const Vec3& pa = mo.points[byx[a].first].position;
+          const Vec3& pb = mo.points[byx[b].first].position;
+          if (pb.x() - pa.x() > gap) break;
+          if (uf.find(byx[a].second) != uf.find(byx[b].second) && (pa - pb).norm() < gap)
+            uf.unite(byx[a].second, byx[b].second);
+        }
+    }
     std::map<int, std::vector<int>> comps;
     for (size_t t = 0; t < tris.size(); ++t) comps[uf.find(static_cast<int>(t))].push_back(static_cast<int>(t));
     for (auto& [root, list] : comps) {

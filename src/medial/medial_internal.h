@@ -47,7 +47,10 @@ struct Refined {
   bool valid = false;
   Vec3 c = Vec3::Zero();
   double r = 0;
-  std::vector<Contact> contacts;   ///< sorted by generator, one per generator
+  std::vector<Contact> contacts;   ///< sorted by generator, one per distinct contact point
+  /// Generators touched at the same point as a kept contact (a face at its own concave edge,
+  /// where two sheets join tangentially); sorted.
+  std::vector<int> merged;
   int rank = 0;                    ///< rank of the equidistance constraints: 1 sheet, 2 seam, 3 junction
 };
 
@@ -61,6 +64,9 @@ class Refiner {
   /// Moves c onto the points equidistant from `start` generators (adding any generator found
   /// closer on the way) and returns the ball with all its contacts.
   Refined refine(const Vec3& c, std::vector<int> start) const;
+  /// Whether two entities touch each other (face–its edge/vertex, edge–its vertex, faces
+  /// joined by a smooth edge): only such contacts can merge into one.
+  bool incident(EntityRef a, EntityRef b) const;
 
  private:
   const geometry::BoundaryModel& model_;

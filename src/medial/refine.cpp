@@ -50,12 +50,35 @@ int constraint_rank(const std::vector<Vec3>& dirs) {
 
 namespace {
 
+bool contains_id(const std::vector<EdgeId>& v, int id) { return std::count(v.begin(), v.end(), EdgeId(id)) > 0; }
+bool contains_id(const std::vector<VertexId>& v, int id) { return std::count(v.begin(), v.end(), VertexId(id)) > 0; }
+
 double box_distance(const Box3& b, const Vec3& p) {
   if (b.isEmpty()) return 0;
   return (p - p.cwiseMax(b.min()).cwiseMin(b.max())).norm();
 }
 
 }  // namespace
+
+bool Refiner::incident(EntityRef a, EntityRef b) const {
+  if (static_cast<int>(a.kind) > static_cast<int>(b.kind)) std::swap(a, b);
+  using K = EntityKind;
+  if (a.kind == K::Face && b.kind == K::Face) {  // joined by a smooth edge
+    for (EdgeId e : model_.faces[a.index].edges) {
+      const auto& be = model_.edges[e.index()];
+      if (be.convexity == geometry::Convexity::Smooth && (be.faces[0].value == b.index || be.faces[1].value == b.index))
+        return true;
+    }
+    return false;
+  }
+  if (a.kind == K::Face && b.kind == K::Edge) return contains_id(model_.faces[a.index].edges, b.index);
+  if (a.kind == K::Face && b.kind == K::Vertex) return contains_id(model_.faces[a.index].vertices, b.index);
+  if (a.kind == K::Edge && b.kind == K::Vertex) {
+    const auto& v = model_.edges[a.index].vertices;
+    return v[0].value == b.index || v[1].value == b.index;
+  }
+  return false;
+}
 
 Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
   Refined out;
@@ -64,17 +87,48 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
   set.erase(std::unique(set.begin(), set.end()), set.end());
   const int ngen = static_cast<int>(gens_.generators.size());
   const double diag = model_.diagonal;
+
+  // Contacts of c with every generator of `set`; false if c is outside the solid.
   std::vector<Contact> contacts;
-  for (int outer = 0; outer < 6; ++outer) {
-    // Gauss–Newton on d_i(c) - d_0(c) = 0 with the minimum-norm step.
+  auto evaluate = [&](const Vec3& x, std::vector<Contact>& cts) {
+    cts.clear();
+    for (int g : set)
+      if (auto ct = contact(g, x)) {
+        if (ct->behind) return false;
+        cts.push_back(*ct);
+      }
+    return true;
+  };
+  // The generator nearest to c that is not among `cts` (-1 if none).
+  auto nearest_other = [&](const std::vector<Contact>& cts, double bound) {
+    int best = -1;
+    double bd = bound;
+    for (int g = 0; g < ngen; ++g) {
+      if (std::any_of(cts.begin(), cts.end(), [&](const Contact& k) { return k.generator == g; })) continue;
+      if (box_distance(gens_.boxes[g], c) >= bd) continue;
+      const auto ct = contact(g, c);
+      if (ct && !ct->behind && ct->distance < bd) bd = ct->distance, best = g;
+    }
+    return best;
+  };
+
+  if (!evaluate(c, contacts)) return out;
+  for (int outer = 0; outer < 8; ++outer) {
+    // A generator whose foot left it (c crossed into a neighbour's region) is replaced by the
+    // nearest other generator.
+    while (contacts.size() < set.size() || contacts.size() < 2) {
+      set.clear();
+      for (const auto& k : contacts) set.push_back(k.generator);
+      const int g = nearest_other(contacts, 2 * diag);
+      if (g < 0) return out;
+      set.push_back(g);
+      std::sort(set.begin(), set.end());
+      if (!evaluate(c, contacts)) return out;
+      if (set.size() > static_cast<size_t>(ngen)) return out;
+    }
+    // Gauss–Newton on d_i(c) - d_0(c) = 0 with the minimum-norm step, backtracking so that
+    // the point stays inside the solid and every generator keeps its foot.
     for (int it = 0; it < 16; ++it) {
-      contacts.clear();
-      for (int g : set)
-        if (auto ct = contact(g, c)) {
-          if (ct->behind) return out;  // moved outside the solid
-          contacts.push_back(*ct);
-        }
-      if (contacts.size() < 2) return out;
       const size_t m = contacts.size();
       Eigen::MatrixXd J(m - 1, 3);
       Eigen::VectorXd f(m - 1);
@@ -92,9 +146,15 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
       Vec3 step = -svd.solve(f);
       const double limit = 0.5 * contacts[0].distance;
       if (step.norm() > limit) step *= limit / step.norm();
-      c += step;
+      std::vector<Contact> trial;
+      bool accepted = false;
+      for (int half = 0; half < 6 && !accepted; ++half, step *= 0.5)
+        accepted = evaluate(c + step, trial) && trial.size() == set.size();
+      if (!accepted) break;  // leave it to the set update below
+      c += 2 * step;         // undo the last halving of the loop
+      contacts = std::move(trial);
     }
-    if (contacts.size() < 2) return out;
+    if (contacts.size() < 2 || contacts.size() < set.size()) continue;
     double r = contacts[0].distance;
     for (const auto& ct : contacts) r = std::min(r, ct.distance);
     // Any other generator as close or closer joins the set.
@@ -108,33 +168,34 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
       set.insert(std::upper_bound(set.begin(), set.end(), g), g);
       if (ct->distance < r - tol_) moved = true;
     }
-    if (!moved) {
-      contacts.clear();
-      for (int g : set)
-        if (auto ct = contact(g, c)) {
-          if (ct->behind) return out;
-          contacts.push_back(*ct);
-        }
-      break;
-    }
-    if (outer == 5) return out;
+    if (!evaluate(c, contacts)) return out;
+    if (!moved) break;
+    if (outer == 7) return out;
   }
-  if (contacts.size() < 2) return out;
+  if (contacts.size() < 2 || contacts.size() < set.size()) return out;
   double rmin = contacts[0].distance, rmax = rmin;
   for (const auto& ct : contacts) rmin = std::min(rmin, ct.distance), rmax = std::max(rmax, ct.distance);
   if (rmax - rmin > tol_ || !(rmin > 1e-9 * diag)) return out;
   if (box_distance(model_.bbox, c) > 1e-9 * diag) return out;
-  // Contacts whose feet coincide are one contact: keep the lower-dimensional entity.
+  // Contacts whose feet coincide are one contact: keep the lower-dimensional entity. Where a
+  // face meets its own concave edge the distances agree to second order only, so the feet
+  // are compared with a tolerance of the order of sqrt(tol * r).
+  const double same_foot = std::max(10 * tol_, std::min(1e-4 * diag, 0.05 * rmin));
   std::vector<Contact> unique;
   for (const auto& ct : contacts) {
-    bool merged = false;
-    for (auto& u : unique)
-      if ((u.foot - ct.foot).norm() < 10 * tol_) {
-        if (static_cast<int>(ct.entity.kind) > static_cast<int>(u.entity.kind)) u = ct;
-        merged = true;
-      }
-    if (!merged) unique.push_back(ct);
+    auto same = std::find_if(unique.begin(), unique.end(), [&](const Contact& u) {
+      return (u.foot - ct.foot).norm() < same_foot && incident(u.entity, ct.entity);
+    });
+    if (same == unique.end()) {
+      unique.push_back(ct);
+    } else if (static_cast<int>(ct.entity.kind) > static_cast<int>(same->entity.kind)) {
+      out.merged.push_back(same->generator);
+      *same = ct;
+    } else {
+      out.merged.push_back(ct.generator);
+    }
   }
+  std::sort(out.merged.begin(), out.merged.end());
   if (unique.size() < 2) return out;
   std::vector<Vec3> dirs;
   for (const auto& ct : unique) dirs.push_back((ct.foot - c) / ct.distance);

@@ -83,13 +83,17 @@ void check_invariants(const std::string& input) {
     if (planar) {
       EXPECT_LE(plane_fit_residual(mo, surf) / b.diagonal, 1e-3) << "surface " << s;
     }
-    // Every point of a sheet touches both of the sheet's generators.
+    // Every point of a sheet touches both of the sheet's generators: it names the generator,
+    // or (where sheets meet tangentially, at a concave or smooth edge, and two contacts
+    // merged) one of its touching points lies on the closure of the generator.
     for (int p : surf.points) {
-      std::set<EntityRef> ents;
-      for (const auto& t : mo.points[p].touches) ents.insert(t.entity);
       for (const auto* g : {&ga, &gb}) {
         const EntityRef e{g->kind, g->members[0]};
-        EXPECT_TRUE(ents.count(e)) << "surface " << s << " point " << p;
+        bool touched = false;
+        for (const auto& t : mo.points[p].touches) touched = touched || t.entity == e;
+        for (const auto& t : mo.points[p].touches)
+          touched = touched || exact.distance_to_entity(e, mo.points[p].position + t.vector) < 1e-6 * b.diagonal;
+        EXPECT_TRUE(touched) << "surface " << s << " point " << p << " does not touch generator " << e.index;
       }
     }
   }
@@ -174,6 +178,36 @@ TEST(MedialTopology, PentagonalPrismAxisIsOneEdgeTouchingFiveFaces) {
   EXPECT_EQ(five, 1);
   EXPECT_EQ(mo.vertices.size(), 2u);
   for (const auto& v : mo.vertices) EXPECT_EQ(faces_of(mo, v.generators).size(), 6u);
+}
+
+TEST(MedialTopology, LBracketHas23Sheets) {
+  // Cross-section: 9 medial-axis branches (corner bisector, 2 parabolic arcs around the
+  // concave edge, 2 leg mid-lines, 4 end branches), extruded; plus, at each of the two end
+  // caps, one sheet with each of the 6 long faces and one with the concave edge.
+  const auto& run = medial_run("builtin:l_bracket");
+  const auto& mo = run.medial;
+  EXPECT_EQ(mo.surfaces.size(), 23u);
+  int with_edge = 0;
+  for (const auto& s : mo.surfaces)
+    for (int g : s.generators) with_edge += mo.generators[g].kind == EntityKind::Edge;
+  EXPECT_EQ(with_edge, 4);  // 2 parabolic sheets and 2 cap sheets touch the concave edge
+}
+
+TEST(MedialTopology, PlateWithBossHas30Sheets) {
+  // Plate: mid-sheet, 8 edge sheets and 4 corner sheets; boss: mid-sheet (boss top to plate
+  // bottom), 4 top-edge and 4 corner sheets; per concave edge a sheet to the plate bottom,
+  // and a sheet between each pair of concave edges meeting at a boss corner.
+  const auto& mo = medial_run("builtin:plate_boss").medial;
+  EXPECT_EQ(mo.surfaces.size(), 30u);
+  int edge_face = 0, edge_edge = 0;
+  for (const auto& s : mo.surfaces) {
+    const int n = (mo.generators[s.generators[0]].kind == EntityKind::Edge) +
+                  (mo.generators[s.generators[1]].kind == EntityKind::Edge);
+    edge_face += n == 1;
+    edge_edge += n == 2;
+  }
+  EXPECT_EQ(edge_face, 4);
+  EXPECT_EQ(edge_edge, 4);
 }
 
 TEST(MedialTopology, CubeCentreIsOneVertexTouchingSixFaces) {
