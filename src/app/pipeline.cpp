@@ -61,7 +61,10 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
   Stopwatch t_check;
   ctx.report("check", 0);
   const medial::MedialCheck check = medial::check_medial(m, exact, b.diagonal, options.check_stride);
+  int remeshed = 0;
+  for (const auto& s : m.surfaces) remeshed += s.remeshed;
   r["medial"] = {{"surfaces", m.surfaces.size()},
+                 {"remeshed_surfaces", remeshed},
                  {"edges", m.edges.size()},
                  {"vertices", m.vertices.size()},
                  {"points", m.points.size()},

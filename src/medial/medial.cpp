@@ -296,6 +296,7 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   }
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
     for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));
+  if (params.remesh) remesh_sheets(mo, model, refiner, h);
   return mo;
 }
 

@@ -22,6 +22,8 @@ struct MedialParams {
   double contact_tolerance = 1e-7;
   /// Sheets with fewer triangles than this are dropped as noise.
   int min_surface_triangles = 3;
+  /// Re-mesh sheets that touch a planar face as clean constrained-Delaunay meshes.
+  bool remesh = true;
 };
 
 /// \brief Computes the medial object. Throws StageError("medial", ...) on failure.

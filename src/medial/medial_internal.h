@@ -1,6 +1,8 @@
 // Internal to the medial stage: boundary samples, generators with bounding boxes, and the exact
 // refinement of candidate ball centres. No CGAL here; voronoi.cpp is the only CGAL unit.
 #pragma once
+#include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -67,6 +69,10 @@ class Refiner {
   /// Whether two entities touch each other (face–its edge/vertex, edge–its vertex, faces
   /// joined by a smooth edge): only such contacts can merge into one.
   bool incident(EntityRef a, EntityRef b) const;
+  /// The ball centred at c reaching the nearest generator, with every contact within the
+  /// tolerance of that distance (no moving). Invalid if c is outside the solid.
+  Refined ball_at(const Vec3& c) const;
+  const GeneratorSet& generators() const { return gens_; }
 
  private:
   const geometry::BoundaryModel& model_;
@@ -90,6 +96,23 @@ struct VoronoiResult {
   std::vector<Degeneracy> degeneracies;
   int cells = 0;                                ///< finite Delaunay cells
 };
+
+/// A triangulation of a planar domain.
+struct Mesh2d {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<int> loop_point;                 ///< index into the concatenated loop points, -1: new
+  std::vector<bool> on_constraint;             ///< the point lies on a loop
+  std::vector<std::array<int, 3>> triangles;   ///< counter-clockwise
+};
+
+/// Constrained Delaunay triangulation of the region inside `loops` (odd nesting), refined to
+/// edge length ≲ h and angles ≳ 20°. False if it produced nothing.
+bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops, double h, Mesh2d& out);
+
+/// Replaces the Voronoi-fan mesh of every sheet with a planar generator by a clean mesh of its
+/// footprint on that plane, lifted onto the exact sheet; sheets that cannot be re-meshed keep
+/// their fan mesh. Unreferenced points are dropped at the end.
+void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h);
 
 /// Bare Delaunay triangulation of the sample points (for benchmarks); returns the cell count.
 std::size_t delaunay_cells(const std::vector<Sample>& samples);

@@ -40,6 +40,7 @@ struct MedialSurface {
   std::vector<EntityRef> boundary_entities;     ///< faces/edges/vertices its balls touch, sorted
   std::vector<MedialEdgeId> edges;              ///< medial edges on its border
   double area = 0;
+  bool remeshed = false;  ///< a clean constrained-Delaunay mesh (else the Voronoi-facet fans)
 };
 
 /// \brief A medial edge (seam): centres of balls touching three or more generators.

@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "medial/medial_internal.h"
 
@@ -78,6 +79,41 @@ bool Refiner::incident(EntityRef a, EntityRef b) const {
     return v[0].value == b.index || v[1].value == b.index;
   }
   return false;
+}
+
+Refined Refiner::ball_at(const Vec3& c) const {
+  Refined out;
+  std::vector<Contact> all;
+  double r = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, int>> order;
+  for (int g = 0; g < static_cast<int>(gens_.generators.size()); ++g) order.emplace_back(box_distance(gens_.boxes[g], c), g);
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, g] : order) {
+    if (d > r + tol_) break;
+    const auto ct = contact(g, c);
+    if (!ct) continue;
+    if (ct->behind && ct->distance < r + tol_) return out;
+    if (ct->behind) continue;
+    all.push_back(*ct);
+    r = std::min(r, ct->distance);
+  }
+  for (const auto& ct : all)
+    if (ct.distance <= r + tol_) out.contacts.push_back(ct);
+  if (out.contacts.size() < 2 || !std::isfinite(r)) return out;
+  // Outside the solid past a convex edge or vertex no face foot is "behind": compare with the
+  // exact distance to every boundary entity.
+  if (std::abs(exact_.distance_to_boundary_fast(c) - r) > tol_) {
+    out.contacts.clear();
+    return out;
+  }
+  std::sort(out.contacts.begin(), out.contacts.end(), [](const Contact& a, const Contact& b) { return a.generator < b.generator; });
+  std::vector<Vec3> dirs;
+  for (const auto& ct : out.contacts) dirs.push_back((ct.foot - c) / std::max(ct.distance, 1e-300));
+  out.valid = true;
+  out.c = c;
+  out.r = r;
+  out.rank = constraint_rank(dirs);
+  return out;
 }
 
 Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {

@@ -56,11 +56,11 @@ void check_invariants(const std::string& input) {
   const auto& b = run.boundary;
   ASSERT_GT(mo.surfaces.size(), 0u);
   const double tol = is_planar_model(b) ? 1e-3 : 5e-3;
+  geometry::ExactGeometry exact(run.solid, b);
   // Every point against exact projections on every boundary entity (run_medial checks them all).
   EXPECT_LE(run.report["medial"]["max_radius_error"].get<double>(), tol);
   EXPECT_EQ(run.report["medial"]["checked_points"].get<int>(), static_cast<int>(mo.points.size()));
   // Touching vectors end on the entity they name (a subsample: BRepExtrema per entity is slow).
-  geometry::ExactGeometry exact(run.solid, b);
   const int stride = std::max<int>(1, static_cast<int>(mo.points.size()) / 400);
   const MedialCheck c = check_medial(mo, exact, b.diagonal, stride, true, /*brep_extrema=*/true);
   std::cout << input << ": radius error (BRepExtrema subsample) " << c.max_radius_error << ", touch end error "
@@ -68,9 +68,14 @@ void check_invariants(const std::string& input) {
   EXPECT_LE(c.max_touch_length_error, tol);
   EXPECT_LE(c.max_touch_entity_error, tol);
   EXPECT_LE(c.max_radius_error, tol);
+  // Radius 0 only where a sheet ends on a convex edge: on the boundary, touching two faces.
   for (const auto& p : mo.points) {
     EXPECT_GE(p.touches.size(), 2u);
-    EXPECT_GT(p.radius, 0);
+    EXPECT_GE(p.radius, 0);
+    if (p.radius == 0) {
+      EXPECT_LT(exact.distance_to_boundary_fast(p.position), 1e-9 * b.diagonal);
+      for (const auto& t : p.touches) EXPECT_EQ(t.vector.norm(), 0.0);
+    }
   }
   // Sheets between two planar faces lie in their bisector plane.
   for (size_t s = 0; s < mo.surfaces.size(); ++s) {

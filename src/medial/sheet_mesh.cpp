@@ -1,0 +1,356 @@
+// Clean meshes of medial sheets from footprint maps. For a planar face A, grow at every point
+// q of A the ball tangent to A at q until it touches another generator G(q): this labels A
+// by which sheet its points belong to (each boundary point has exactly one maximal ball), and
+// the sheet (A, B) is the graph of the radius over {q : G(q) = B}. A quality 2D Delaunay mesh
+// of A is labelled, triangles straddling two labels are cut at the exact switch points found
+// by bisection (marching triangles), and every vertex is lifted onto the exact sheet.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <map>
+#include <set>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "medial/medial_internal.h"
+
+namespace mhx::medial::detail {
+
+namespace {
+
+struct Plane {
+  Vec3 o, n, u, v;  ///< origin, outward normal, in-plane axes with u × v = n
+  Eigen::Vector2d to2d(const Vec3& p) const { return {(p - o).dot(u), (p - o).dot(v)}; }
+  Vec3 to3d(const Eigen::Vector2d& q) const { return o + q.x() * u + q.y() * v; }
+};
+
+Plane plane_of(const geometry::BoundaryFace& f) {
+  Plane P;
+  P.o = f.plane_point;
+  P.n = f.plane_normal.normalized();
+  const Vec3 a = std::abs(P.n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  P.u = P.n.cross(a).normalized();
+  P.v = P.n.cross(P.u);
+  return P;
+}
+
+/// The face's boundary wires as closed 2D polylines, chained from its edges' polylines.
+std::vector<std::vector<Eigen::Vector2d>> face_loops(const geometry::BoundaryModel& model, int f, const Plane& P) {
+  std::vector<int> edges;
+  for (EdgeId e : model.faces[f].edges)
+    if (!model.edges[e.index()].degenerate) edges.push_back(e.value);
+  std::vector<char> used(edges.size(), 0);
+  std::vector<std::vector<Eigen::Vector2d>> loops;
+  for (size_t s = 0; s < edges.size(); ++s) {
+    if (used[s]) continue;
+    used[s] = 1;
+    const auto& first = model.edges[edges[s]];
+    std::vector<Vec3> pts(first.polyline.begin(), first.polyline.end());
+    VertexId start = first.vertices[0], cur = first.vertices[1];
+    while (cur != start) {
+      bool found = false;
+      for (size_t k = 0; k < edges.size() && !found; ++k) {
+        if (used[k]) continue;
+        const auto& be = model.edges[edges[k]];
+        if (be.vertices[0] != cur && be.vertices[1] != cur) continue;
+        used[k] = found = true;
+        if (be.vertices[0] == cur) {
+          pts.insert(pts.end(), be.polyline.begin() + 1, be.polyline.end());
+          cur = be.vertices[1];
+        } else {
+          pts.insert(pts.end(), be.polyline.rbegin() + 1, be.polyline.rend());
+          cur = be.vertices[0];
+        }
+      }
+      if (!found) return {};  // not a closed wire
+    }
+    if (pts.size() > 1 && (pts.front() - pts.back()).norm() < 1e-12 * model.diagonal) pts.pop_back();
+    std::vector<Eigen::Vector2d> loop;
+    for (const auto& p : pts) loop.push_back(P.to2d(p));
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+/// Solves dist(q + r m, G) = r for r by Newton's method from r0 (m: unit inward normal).
+std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0) {
+  double r = std::max(r0, 0.0);
+  for (int it = 0; it < 40; ++it) {
+    const Vec3 c = q + r * m;
+    const auto ct = refiner.contact(g, c);
+    if (!ct || ct->behind) return std::nullopt;
+    const double f = ct->distance - r;
+    if (std::abs(f) < 1e-14 * std::max(1.0, r) + 1e-15) return r;
+    const Vec3 t = (ct->foot - c) / std::max(ct->distance, 1e-300);
+    const double df = -t.dot(m) - 1;  // d/dr of dist(q + r m, G) - r
+    if (std::abs(df) < 1e-12) return std::nullopt;
+    r = std::max(0.0, r - f / df);
+  }
+  return std::nullopt;
+}
+
+/// The maximal ball tangent to face generator `ga` at q: its radius and the generator it meets.
+struct Growth {
+  int label = -1;   ///< generator first touched, -1 if none found
+  double r = 0;
+};
+
+class FootprintMap {
+ public:
+  FootprintMap(const MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, int ga,
+               const Plane& P)
+      : mo_(mo), model_(model), refiner_(refiner), ga_(ga), P_(P) {}
+
+  Growth grow(const Eigen::Vector2d& q2) const {
+    const Vec3 q = P_.to3d(q2), m = -P_.n;
+    Growth best;
+    best.r = std::numeric_limits<double>::infinity();
+    // Nearest generators first; a ball of radius r tangent at q stays within 2r of q.
+    const auto& boxes = refiner_.generators().boxes;
+    std::vector<std::pair<double, int>> order;
+    for (int g = 0; g < static_cast<int>(mo_.generators.size()); ++g)
+      if (g != ga_) order.emplace_back((q - q.cwiseMax(boxes[g].min()).cwiseMin(boxes[g].max())).norm(), g);
+    std::sort(order.begin(), order.end());
+    for (const auto& [dist, g] : order) {
+      if (dist > 2 * best.r) break;
+      const auto r0 = grow_to(refiner_, g, q, m, std::isfinite(best.r) ? best.r : 0.0);
+      if (!r0) continue;
+      // A generator touching A at q itself (its own concave edge) is not a second contact.
+      const auto ct = refiner_.contact(g, q + *r0 * m);
+      if (!ct || (ct->foot - q).norm() < 1e-9 * model_.diagonal) continue;
+      if (*r0 < best.r) best = {g, *r0};
+    }
+    if (!std::isfinite(best.r)) best = {};
+    return best;
+  }
+
+ private:
+  const MedialObject& mo_;
+  const geometry::BoundaryModel& model_;
+  const Refiner& refiner_;
+  int ga_;
+  Plane P_;
+};
+
+}  // namespace
+
+void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h) {
+  // Sheets the Voronoi pass found, by generator pair.
+  std::map<std::pair<int, int>, std::vector<int>> by_pair;
+  for (size_t s = 0; s < mo.surfaces.size(); ++s)
+    by_pair[{mo.surfaces[s].generators[0], mo.surfaces[s].generators[1]}].push_back(static_cast<int>(s));
+  std::vector<char> drop(mo.surfaces.size(), 0);
+  std::vector<MedialSurface> fresh;
+
+  for (size_t ga = 0; ga < mo.generators.size(); ++ga) {
+    const Generator& gen = mo.generators[ga];
+    if (gen.kind != EntityKind::Face || model.faces[gen.members[0]].type != geometry::SurfaceType::Plane) continue;
+    const int fa = gen.members[0];
+    // Only if some sheet of A still needs a mesh from this face.
+    bool wanted = false;
+    for (const auto& [pair, list] : by_pair) {
+      const int other = pair.first == static_cast<int>(ga) ? pair.second : pair.second == static_cast<int>(ga) ? pair.first : -1;
+      if (other < 0) continue;
+      const bool other_planar_first = mo.generators[other].kind == EntityKind::Face &&
+                                      model.faces[mo.generators[other].members[0]].type == geometry::SurfaceType::Plane &&
+                                      other < static_cast<int>(ga);
+      wanted = wanted || !other_planar_first;
+    }
+    if (!wanted) continue;
+    const Plane P = plane_of(model.faces[fa]);
+    const auto loops = face_loops(model, fa, P);
+    Mesh2d m;
+    if (loops.empty() || !triangulate_loops_2d(loops, h, m)) continue;
+    const FootprintMap map(mo, model, refiner, static_cast<int>(ga), P);
+
+    // Label every vertex; cut every edge whose ends differ.
+    std::vector<Growth> vg(m.points.size());
+    for (size_t i = 0; i < m.points.size(); ++i) vg[i] = map.grow(m.points[i]);
+    if (getenv("MHX_DEBUG")) {
+      std::map<int, int> hist;
+      for (auto& g : vg) hist[g.label]++;
+      fprintf(stderr, "face %d: %zu vertices;", fa, m.points.size());
+      for (auto& [l, c] : hist) fprintf(stderr, " %d:%d", l, c);
+      fprintf(stderr, "\n");
+    }
+    struct Cut {
+      Eigen::Vector2d q;
+    };
+    std::map<std::pair<int, int>, Cut> cuts;
+    auto cut = [&](int i, int j) -> const Cut& {
+      const auto key = std::make_pair(std::min(i, j), std::max(i, j));
+      auto it = cuts.find(key);
+      if (it != cuts.end()) return it->second;
+      Eigen::Vector2d a = m.points[key.first], b = m.points[key.second];
+      const int la = vg[key.first].label, lb = vg[key.second].label;
+      // Between two labels only the two radii matter: the smaller one wins.
+      const Vec3 dir = -P.n;
+      for (int k = 0; k < 24; ++k) {
+        const Eigen::Vector2d mid = 0.5 * (a + b);
+        const Vec3 q = P.to3d(mid);
+        const auto ra = grow_to(refiner, la, q, dir, vg[key.first].r), rb = grow_to(refiner, lb, q, dir, vg[key.second].r);
+        const bool a_side = ra && (!rb || *ra <= *rb);
+        (a_side ? a : b) = mid;
+      }
+      return cuts.emplace(key, Cut{0.5 * (a + b)}).first->second;
+    };
+
+    // Pieces per label: polygons in 2D, as lists of point keys (mesh vertex, cut, centre).
+    std::map<int, std::vector<std::vector<Eigen::Vector2d>>> pieces;
+    for (const auto& t : m.triangles) {
+      const int l0 = vg[t[0]].label, l1 = vg[t[1]].label, l2 = vg[t[2]].label;
+      if (l0 < 0 || l1 < 0 || l2 < 0) continue;
+      const Eigen::Vector2d &p0 = m.points[t[0]], &p1 = m.points[t[1]], &p2 = m.points[t[2]];
+      if (l0 == l1 && l1 == l2) {
+        pieces[l0].push_back({p0, p1, p2});
+        continue;
+      }
+      std::array<int, 3> v{t[0], t[1], t[2]};
+      std::array<int, 3> l{l0, l1, l2};
+      if (l0 != l1 && l1 != l2 && l0 != l2) {
+        const auto c01 = cut(v[0], v[1]).q, c12 = cut(v[1], v[2]).q, c20 = cut(v[2], v[0]).q;
+        const Eigen::Vector2d centre = (c01 + c12 + c20) / 3;
+        pieces[l[0]].push_back({m.points[v[0]], c01, centre, c20});
+        pieces[l[1]].push_back({m.points[v[1]], c12, centre, c01});
+        pieces[l[2]].push_back({m.points[v[2]], c20, centre, c12});
+        continue;
+      }
+      // Two labels: rotate so that vertex 0 is the odd one out.
+      int odd = l0 == l1 ? 2 : (l0 == l2 ? 1 : 0);
+      std::rotate(v.begin(), v.begin() + odd, v.end());
+      std::rotate(l.begin(), l.begin() + odd, l.end());
+      const auto c01 = cut(v[0], v[1]).q, c20 = cut(v[2], v[0]).q;
+      pieces[l[0]].push_back({m.points[v[0]], c01, c20});
+      pieces[l[1]].push_back({c01, m.points[v[1]], m.points[v[2]], c20});
+    }
+
+    for (auto& [label, polys] : pieces) {
+      const std::pair<int, int> pair{std::min<int>(static_cast<int>(ga), label), std::max<int>(static_cast<int>(ga), label)};
+      auto known = by_pair.find(pair);
+      if (known == by_pair.end()) continue;  // only sheets the Voronoi analysis confirmed
+      const bool other_planar = mo.generators[label].kind == EntityKind::Face &&
+                                model.faces[mo.generators[label].members[0]].type == geometry::SurfaceType::Plane;
+      if (other_planar && label < static_cast<int>(ga)) continue;  // meshed from the other face
+      // Assemble: weld equal 2D points, fan-split polygons, lift every vertex exactly.
+      MedialSurface s;
+      s.generators = {pair.first, pair.second};
+      const bool flip = pair.first == static_cast<int>(ga);  // orient from generators[0] towards [1]
+      std::map<std::pair<double, double>, int> index;
+      std::vector<Eigen::Vector2d> pts;
+      auto id_of = [&](const Eigen::Vector2d& q) {
+        auto [it, is_new] = index.emplace(std::make_pair(q.x(), q.y()), static_cast<int>(pts.size()));
+        if (is_new) pts.push_back(q);
+        return it->second;
+      };
+      for (const auto& poly : polys)
+        for (size_t k = 1; k + 1 < poly.size(); ++k) {
+          std::array<int, 3> tri{id_of(poly[0]), id_of(poly[k]), id_of(poly[k + 1])};
+          if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
+          if (flip) std::swap(tri[1], tri[2]);
+          s.triangles.push_back(tri);
+        }
+      // Lift: the ball tangent to A at q meeting `label`; all its contacts, exactly.
+      std::vector<MedialPoint> lifted;
+      std::vector<char> valid;
+      for (const auto& q2 : pts) {
+        const Vec3 q = P.to3d(q2), dir = -P.n;
+        const auto r = grow_to(refiner, label, q, dir, 0.0);
+        MedialPoint mp;
+        bool good = r.has_value();
+        if (good && *r <= 1e-7 * model.diagonal) {  // on a convex edge of A: a ball of radius 0
+          mp.position = q;
+          mp.touches = {{EntityRef{mo.generators[ga].kind, fa}, Vec3::Zero()},
+                        {EntityRef{mo.generators[label].kind, mo.generators[label].members[0]}, Vec3::Zero()}};
+        } else if (good) {
+          const Refined b = refiner.ball_at(q + *r * dir);
+          good = b.valid && b.r > *r - 1e-6 * model.diagonal;
+          mp.position = b.c;
+          mp.radius = b.r;
+          for (const auto& c : b.contacts) mp.touches.push_back({c.entity, c.foot - b.c});
+        }
+        std::sort(mp.touches.begin(), mp.touches.end(), [](const Touch& a, const Touch& b) { return a.entity < b.entity; });
+        lifted.push_back(std::move(mp));
+        valid.push_back(good);
+      }
+      {
+        std::vector<std::array<int, 3>> kept;
+        for (const auto& t : s.triangles)
+          if (valid[t[0]] && valid[t[1]] && valid[t[2]]) kept.push_back(t);
+        s.triangles = std::move(kept);
+      }
+      if (s.triangles.empty()) continue;
+      std::set<MedialEdgeId> edges;
+      for (int old : known->second) {
+        drop[old] = 1;
+        edges.insert(mo.surfaces[old].edges.begin(), mo.surfaces[old].edges.end());
+      }
+      // One sheet per connected component.
+      std::vector<int> comp(pts.size());
+      std::iota(comp.begin(), comp.end(), 0);
+      std::function<int(int)> find = [&](int x) { return comp[x] == x ? x : comp[x] = find(comp[x]); };
+      for (const auto& t : s.triangles) comp[find(t[1])] = find(t[0]), comp[find(t[2])] = find(t[0]);
+      std::map<int, std::vector<std::array<int, 3>>> parts;
+      for (const auto& t : s.triangles) parts[find(t[0])].push_back(t);
+      for (auto& [root, tris] : parts) {
+        MedialSurface part;
+        part.generators = s.generators;
+        std::map<int, int> local;
+        std::set<EntityRef> ents;
+        for (auto t : tris) {
+          for (int& k : t) {
+            auto [it, is_new] = local.emplace(k, static_cast<int>(part.points.size()));
+            if (is_new) {
+              part.points.push_back(static_cast<int>(mo.points.size()));
+              for (const auto& tv : lifted[k].touches) ents.insert(tv.entity);
+              mo.points.push_back(lifted[k]);
+            }
+            k = it->second;
+          }
+          const Vec3 &a = mo.points[part.points[t[0]]].position, &b = mo.points[part.points[t[1]]].position,
+                     &c = mo.points[part.points[t[2]]].position;
+          part.area += 0.5 * (b - a).cross(c - a).norm();
+          part.triangles.push_back(t);
+        }
+        if (part.area < 0.5 * h * h) continue;
+        part.boundary_entities.assign(ents.begin(), ents.end());
+        part.edges.assign(edges.begin(), edges.end());
+        part.remeshed = true;
+        fresh.push_back(std::move(part));
+      }
+    }
+  }
+
+  // Replace the fan-meshed sheets that were re-meshed; renumber the edge ↔ sheet links.
+  std::vector<MedialSurface> surfaces;
+  for (size_t s = 0; s < mo.surfaces.size(); ++s)
+    if (!drop[s]) surfaces.push_back(std::move(mo.surfaces[s]));
+  for (auto& s : fresh) surfaces.push_back(std::move(s));
+  std::sort(surfaces.begin(), surfaces.end(), [](const MedialSurface& a, const MedialSurface& b) {
+    return std::tie(a.generators[0], a.generators[1], a.area) < std::tie(b.generators[0], b.generators[1], b.area);
+  });
+  mo.surfaces = std::move(surfaces);
+  for (auto& e : mo.edges) e.surfaces.clear();
+  for (size_t s = 0; s < mo.surfaces.size(); ++s)
+    for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));
+
+  // Drop points no sheet, edge or vertex refers to any more.
+  std::vector<int> remap(mo.points.size(), -1);
+  auto use = [&](int p) { remap[p] = 0; };
+  for (const auto& s : mo.surfaces) std::for_each(s.points.begin(), s.points.end(), use);
+  for (const auto& e : mo.edges) std::for_each(e.polyline.begin(), e.polyline.end(), use);
+  for (const auto& v : mo.vertices) use(v.point);
+  std::vector<MedialPoint> kept;
+  for (size_t p = 0; p < mo.points.size(); ++p)
+    if (remap[p] == 0) remap[p] = static_cast<int>(kept.size()), kept.push_back(std::move(mo.points[p]));
+  mo.points = std::move(kept);
+  for (auto& s : mo.surfaces)
+    for (int& p : s.points) p = remap[p];
+  for (auto& e : mo.edges)
+    for (int& p : e.polyline) p = remap[p];
+  for (auto& v : mo.vertices) v.point = remap[v.point];
+}
+
+}  // namespace mhx::medial::detail
