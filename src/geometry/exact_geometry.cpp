@@ -35,6 +35,63 @@ gp_Pnt pnt(const Vec3& v) { return gp_Pnt(v.x(), v.y(), v.z()); }
 Vec3 vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 }  // namespace
 
+/// Uniform-grid acceleration of point-in-face tests in a planar face's (u, v): cells wholly
+/// inside or outside answer at once; cells the boundary crosses fall back to FClass2d.
+class PlanarFaceGrid {
+ public:
+  enum State : char { Out = 0, In = 1, Border = 2 };
+  void build(const std::vector<std::vector<gp_Pnt2d>>& loops, double pad) {
+    if (loops.empty()) return;
+    u0_ = v0_ = 1e300;
+    double u1 = -1e300, v1 = -1e300;
+    for (const auto& l : loops)
+      for (const auto& p : l) u0_ = std::min(u0_, p.X()), v0_ = std::min(v0_, p.Y()), u1 = std::max(u1, p.X()), v1 = std::max(v1, p.Y());
+    u0_ -= pad, v0_ -= pad, u1 += pad, v1 += pad;
+    du_ = (u1 - u0_) / kN, dv_ = (v1 - v0_) / kN;
+    cells_.assign(kN * kN, Out);
+    // Border: cells touched by a boundary segment (sampled densely), and their neighbours.
+    for (const auto& l : loops)
+      for (size_t i = 0; i < l.size(); ++i) {
+        const gp_Pnt2d a = l[i], b = l[(i + 1) % l.size()];
+        const int steps = 2 + static_cast<int>(4 * std::max(std::abs(b.X() - a.X()) / du_, std::abs(b.Y() - a.Y()) / dv_));
+        for (int k = 0; k <= steps; ++k) {
+          const double t = static_cast<double>(k) / steps;
+          const int cu = cell(a.X() + t * (b.X() - a.X()), u0_, du_), cv = cell(a.Y() + t * (b.Y() - a.Y()), v0_, dv_);
+          for (int x = cu - 1; x <= cu + 1; ++x)
+            for (int y = cv - 1; y <= cv + 1; ++y)
+              if (x >= 0 && y >= 0 && x < kN && y < kN) cells_[x * kN + y] = Border;
+        }
+      }
+    for (int x = 0; x < kN; ++x)
+      for (int y = 0; y < kN; ++y) {
+        if (cells_[x * kN + y] == Border) continue;
+        const double u = u0_ + (x + 0.5) * du_, v = v0_ + (y + 0.5) * dv_;
+        bool inside = false;  // even-odd rule over all loops
+        for (const auto& l : loops)
+          for (size_t i = 0, j = l.size() - 1; i < l.size(); j = i++) {
+            const gp_Pnt2d &a = l[i], &b = l[j];
+            if ((a.Y() > v) != (b.Y() > v) && u < (b.X() - a.X()) * (v - a.Y()) / (b.Y() - a.Y()) + a.X()) inside = !inside;
+          }
+        cells_[x * kN + y] = inside ? In : Out;
+      }
+    built_ = true;
+  }
+  /// In, Out, or Border (ask the exact classifier).
+  State state(double u, double v) const {
+    if (!built_) return Border;
+    const int x = cell(u, u0_, du_), y = cell(v, v0_, dv_);
+    if (x < 0 || y < 0 || x >= kN || y >= kN) return Out;
+    return static_cast<State>(cells_[x * kN + y]);
+  }
+
+ private:
+  static constexpr int kN = 96;
+  static int cell(double t, double t0, double dt) { return static_cast<int>(std::floor((t - t0) / dt)); }
+  double u0_ = 0, v0_ = 0, du_ = 1, dv_ = 1;
+  std::vector<char> cells_;
+  bool built_ = false;
+};
+
 struct FaceQuery {
   TopoDS_Face face;
   Handle(Geom_Surface) surface;
@@ -44,6 +101,14 @@ struct FaceQuery {
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
   std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
   gp_Dir plane_normal;                      ///< outward normal, planes only
+  PlanarFaceGrid grid;                      ///< fast in/out for planes
+  bool outside(double u, double v) const {
+    switch (grid.state(u, v)) {
+      case PlanarFaceGrid::In: return false;
+      case PlanarFaceGrid::Out: return true;
+      default: return classifier->Perform(gp_Pnt2d(u, v)) == TopAbs_OUT;
+    }
+  }
 };
 
 struct EdgeQuery {
@@ -67,6 +132,36 @@ struct ExactGeometryImpl {
 
 namespace {
 double box_distance(const Box3& b, const Vec3& p) { return (p - p.cwiseMax(b.min()).cwiseMin(b.max())).norm(); }
+}  // namespace
+
+namespace {
+/// Chains open 2D polylines into closed loops by matching end points; empty if they don't close.
+std::vector<std::vector<gp_Pnt2d>> chain_polylines(std::vector<std::vector<gp_Pnt2d>> pieces, double tol) {
+  std::vector<std::vector<gp_Pnt2d>> loops;
+  std::vector<char> used(pieces.size(), 0);
+  for (size_t s = 0; s < pieces.size(); ++s) {
+    if (used[s]) continue;
+    used[s] = 1;
+    std::vector<gp_Pnt2d> loop = pieces[s];
+    while (loop.front().Distance(loop.back()) > tol) {
+      bool found = false;
+      for (size_t k = 0; k < pieces.size() && !found; ++k) {
+        if (used[k]) continue;
+        if (pieces[k].front().Distance(loop.back()) <= tol) {
+          loop.insert(loop.end(), pieces[k].begin() + 1, pieces[k].end());
+          used[k] = found = true;
+        } else if (pieces[k].back().Distance(loop.back()) <= tol) {
+          loop.insert(loop.end(), pieces[k].rbegin() + 1, pieces[k].rend());
+          used[k] = found = true;
+        }
+      }
+      if (!found) return {};
+    }
+    loop.pop_back();
+    if (loop.size() >= 3) loops.push_back(std::move(loop));
+  }
+  return loops;
+}
 }  // namespace
 
 ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : impl_(std::make_unique<ExactGeometryImpl>()) {
@@ -104,6 +199,23 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : i
       gp_Vec n;
       q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
       q.plane_normal = gp_Dir(n);
+      // The face's wires in (u, v), from the edge polylines, for the grid.
+      std::vector<std::vector<gp_Pnt2d>> loops;
+      for (EdgeId e : model.faces[i - 1].edges) {
+        const auto& pl = model.edges[e.index()].polyline;
+        if (pl.size() < 2) continue;
+        std::vector<gp_Pnt2d> seg;
+        for (const auto& p : pl) {
+          double u, v;
+          ElSLib::Parameters(q.pln, gp_Pnt(p.x(), p.y(), p.z()), u, v);
+          seg.emplace_back(u, v);
+        }
+        loops.push_back(std::move(seg));
+      }
+      // Edge polylines are not chained into wires here; the even-odd rule needs closed loops,
+      // so the grid is built only when every edge polyline closes up with the others.
+      std::vector<std::vector<gp_Pnt2d>> wires = chain_polylines(loops, 1e-9 * model.diagonal);
+      if (!wires.empty()) q.grid.build(wires, 1e-6 * model.diagonal);
     }
   }
   impl_->edges.resize(emap.Extent());
@@ -150,12 +262,10 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
   const FaceQuery& q = impl_->faces[f.index()];
   const gp_Pnt gp = pnt(p);
   std::optional<Foot> best;
-  auto consider = [&](double u, double v) {
-    if (q.classifier->Perform(gp_Pnt2d(u, v)) == TopAbs_OUT) return;
-    const gp_Pnt x = q.surface->Value(u, v);
-    const Vec3 xv = vec(x);
-    const double d = (p - xv).norm();
-    if (best && best->distance <= d) return;
+  auto consider = [&](double u, double v, double d) {
+    if (best && best->distance <= d) return;  // cheap test first: classification is the cost
+    if (q.outside(u, v)) return;
+    const Vec3 xv = vec(q.surface->Value(u, v));
     // Only a foot whose outward normal points away from p is a touching point from inside.
     gp_Vec n(q.plane_normal);
     if (!q.plane) {
@@ -168,13 +278,16 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
   if (q.plane) {
     double u, v;
     ElSLib::Parameters(q.pln, gp, u, v);
-    consider(u, v);
+    consider(u, v, std::abs(gp_Vec(q.pln.Location(), gp).Dot(gp_Vec(q.pln.Axis().Direction()))));
   } else {
     q.projector->Perform(gp);
-    for (int k = 1; k <= q.projector->NbPoints(); ++k) {
+    std::vector<std::pair<double, int>> order;  // nearest extrema first
+    for (int k = 1; k <= q.projector->NbPoints(); ++k) order.emplace_back(q.projector->Distance(k), k);
+    std::sort(order.begin(), order.end());
+    for (const auto& [d, k] : order) {
       double u, v;
       q.projector->Parameters(k, u, v);
-      consider(u, v);
+      consider(u, v, d);
     }
   }
   return best;

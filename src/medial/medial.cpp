@@ -296,7 +296,6 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   }
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
     for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));
-  if (params.remesh) remesh_sheets(mo, model, refiner, h);
   return mo;
 }
 
@@ -328,6 +327,10 @@ MedialObject compute_medial_object(const geometry::BoundaryModel& model, const g
   }
   if (mo.degeneracies.empty() && mo.surfaces.empty())
     throw StageError("medial", "found no medial surface (" + std::to_string(mo.samples) + " samples); try a smaller --spacing");
+  if (params.remesh && mo.degeneracies.empty()) {
+    const Refiner refiner(model, exact, gens, params.contact_tolerance * model.diagonal);
+    remesh_sheets(mo, model, refiner, mo.spacing, ctx);
+  }
   return mo;
 }
 

@@ -73,6 +73,7 @@ class Refiner {
   /// tolerance of that distance (no moving). Invalid if c is outside the solid.
   Refined ball_at(const Vec3& c) const;
   const GeneratorSet& generators() const { return gens_; }
+  const geometry::BoundaryModel& model() const { return model_; }
 
  private:
   const geometry::BoundaryModel& model_;
@@ -112,7 +113,8 @@ bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops
 /// Replaces the Voronoi-fan mesh of every sheet with a planar generator by a clean mesh of its
 /// footprint on that plane, lifted onto the exact sheet; sheets that cannot be re-meshed keep
 /// their fan mesh. Unreferenced points are dropped at the end.
-void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h);
+void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h,
+                   const Context& ctx);
 
 /// Bare Delaunay triangulation of the sample points (for benchmarks); returns the cell count.
 std::size_t delaunay_cells(const std::vector<Sample>& samples);

@@ -75,8 +75,22 @@ std::vector<std::vector<Eigen::Vector2d>> face_loops(const geometry::BoundaryMod
   return loops;
 }
 
-/// Solves dist(q + r m, G) = r for r by Newton's method from r0 (m: unit inward normal).
+/// Solves dist(q + r m, G) = r for r by Newton's method from r0 (m: unit inward normal);
+/// in closed form when G is a plane.
 std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0) {
+  const Generator& gen = refiner.generators().generators[g];
+  const auto& model = refiner.model();
+  if (gen.kind == EntityKind::Face && model.faces[gen.members[0]].type == geometry::SurfaceType::Plane) {
+    const auto& f = model.faces[gen.members[0]];
+    // Inside the solid: dist(c, G) = -(c - o)·n; solve -(q + r m - o)·n = r.
+    const double den = 1 + m.dot(f.plane_normal);
+    if (den < 1e-12) return std::nullopt;  // G parallel to A and facing the same way
+    const double r = -(q - f.plane_point).dot(f.plane_normal) / den;
+    if (!(r >= 0)) return std::nullopt;
+    const auto ct = refiner.contact(g, q + r * m);  // the foot must lie inside the trimmed face
+    if (!ct || ct->behind || std::abs(ct->distance - r) > 1e-9 * model.diagonal) return std::nullopt;
+    return r;
+  }
   double r = std::max(r0, 0.0);
   for (int it = 0; it < 40; ++it) {
     const Vec3 c = q + r * m;
@@ -137,7 +151,8 @@ class FootprintMap {
 
 }  // namespace
 
-void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h) {
+void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h,
+                   const Context& ctx) {
   // Sheets the Voronoi pass found, by generator pair.
   std::map<std::pair<int, int>, std::vector<int>> by_pair;
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
@@ -146,6 +161,7 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
   std::vector<MedialSurface> fresh;
 
   for (size_t ga = 0; ga < mo.generators.size(); ++ga) {
+    ctx.report("medial: re-meshing sheets", static_cast<double>(ga) / mo.generators.size());
     const Generator& gen = mo.generators[ga];
     if (gen.kind != EntityKind::Face || model.faces[gen.members[0]].type != geometry::SurfaceType::Plane) continue;
     const int fa = gen.members[0];
@@ -283,10 +299,7 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       }
       if (s.triangles.empty()) continue;
       std::set<MedialEdgeId> edges;
-      for (int old : known->second) {
-        drop[old] = 1;
-        edges.insert(mo.surfaces[old].edges.begin(), mo.surfaces[old].edges.end());
-      }
+      for (int old : known->second) edges.insert(mo.surfaces[old].edges.begin(), mo.surfaces[old].edges.end());
       // One sheet per connected component.
       std::vector<int> comp(pts.size());
       std::iota(comp.begin(), comp.end(), 0);
@@ -294,6 +307,9 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       for (const auto& t : s.triangles) comp[find(t[1])] = find(t[0]), comp[find(t[2])] = find(t[0]);
       std::map<int, std::vector<std::array<int, 3>>> parts;
       for (const auto& t : s.triangles) parts[find(t[0])].push_back(t);
+      std::vector<MedialSurface> made;
+      std::vector<MedialPoint> new_points;
+      const int base = static_cast<int>(mo.points.size());
       for (auto& [root, tris] : parts) {
         MedialSurface part;
         part.generators = s.generators;
@@ -303,14 +319,14 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
           for (int& k : t) {
             auto [it, is_new] = local.emplace(k, static_cast<int>(part.points.size()));
             if (is_new) {
-              part.points.push_back(static_cast<int>(mo.points.size()));
+              part.points.push_back(base + static_cast<int>(new_points.size()));
               for (const auto& tv : lifted[k].touches) ents.insert(tv.entity);
-              mo.points.push_back(lifted[k]);
+              new_points.push_back(lifted[k]);
             }
             k = it->second;
           }
-          const Vec3 &a = mo.points[part.points[t[0]]].position, &b = mo.points[part.points[t[1]]].position,
-                     &c = mo.points[part.points[t[2]]].position;
+          auto pos = [&](int local_index) -> const Vec3& { return new_points[part.points[local_index] - base].position; };
+          const Vec3 &a = pos(t[0]), &b = pos(t[1]), &c = pos(t[2]);
           part.area += 0.5 * (b - a).cross(c - a).norm();
           part.triangles.push_back(t);
         }
@@ -318,8 +334,13 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
         part.boundary_entities.assign(ents.begin(), ents.end());
         part.edges.assign(edges.begin(), edges.end());
         part.remeshed = true;
-        fresh.push_back(std::move(part));
+        made.push_back(std::move(part));
       }
+      // Keep the topology the Voronoi analysis found: same number of pieces, else keep the fans.
+      if (made.size() != known->second.size()) continue;
+      for (int old : known->second) drop[old] = 1;
+      for (auto& mp : new_points) mo.points.push_back(std::move(mp));
+      for (auto& part : made) fresh.push_back(std::move(part));
     }
   }
 
