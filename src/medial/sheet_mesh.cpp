@@ -228,7 +228,18 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       std::array<int, 3> l{l0, l1, l2};
       if (l0 != l1 && l1 != l2 && l0 != l2) {
         const auto c01 = cut(v[0], v[1]).q, c12 = cut(v[1], v[2]).q, c20 = cut(v[2], v[0]).q;
-        const Eigen::Vector2d centre = (c01 + c12 + c20) / 3;
+        // The junction inside: the footprint of the medial vertex touching all four, if any.
+        Eigen::Vector2d centre = (c01 + c12 + c20) / 3;
+        double best = 1e300;
+        for (const auto& mv : mo.vertices) {
+          if (!std::binary_search(mv.generators.begin(), mv.generators.end(), static_cast<int>(ga))) continue;
+          bool all = true;
+          for (int lab : l) all = all && std::binary_search(mv.generators.begin(), mv.generators.end(), lab);
+          if (!all) continue;
+          const Eigen::Vector2d f = P.to2d(mo.points[mv.point].position);
+          const double d = (f - centre).norm();
+          if (d < best && d < 2 * h) best = d, centre = f;
+        }
         pieces[l[0]].push_back({m.points[v[0]], c01, centre, c20});
         pieces[l[1]].push_back({m.points[v[1]], c12, centre, c01});
         pieces[l[2]].push_back({m.points[v[2]], c20, centre, c12});

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "core/error.h"
@@ -183,6 +186,62 @@ TEST(MedialTopology, PentagonalPrismAxisIsOneEdgeTouchingFiveFaces) {
   EXPECT_EQ(five, 1);
   EXPECT_EQ(mo.vertices.size(), 2u);
   for (const auto& v : mo.vertices) EXPECT_EQ(faces_of(mo, v.generators).size(), 6u);
+}
+
+/// Smallest angle of a triangle, degrees.
+double min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto ang = [](const Vec3& p, const Vec3& q, const Vec3& r) {
+    return std::acos(std::clamp((q - p).normalized().dot((r - p).normalized()), -1.0, 1.0)) * 180 / M_PI;
+  };
+  return std::min({ang(a, b, c), ang(b, c, a), ang(c, a, b)});
+}
+
+TEST(MedialMesh, RemeshedSheetsAreCleanOrientedManifolds) {
+  for (const std::string spec : {"builtin:box", "builtin:block_hole", "builtin:l_bracket", "builtin:plate_holes"}) {
+    SCOPED_TRACE(spec);
+    const auto& mo = medial_run(spec).medial;
+    int remeshed = 0, slivers = 0, total = 0;
+    for (const auto& s : mo.surfaces) {
+      if (!s.remeshed) continue;
+      ++remeshed;
+      std::map<std::pair<int, int>, int> directed;
+      for (const auto& t : s.triangles) {
+        const Vec3 &a = mo.points[s.points[t[0]]].position, &b = mo.points[s.points[t[1]]].position,
+                   &c = mo.points[s.points[t[2]]].position;
+        EXPECT_GT((b - a).cross(c - a).norm(), 0);
+        ++total;
+        slivers += min_angle_deg(a, b, c) < 10;
+        for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+      }
+      // Manifold and consistently oriented: no directed edge twice; an interior edge appears
+      // once in each direction.
+      for (const auto& [e, n] : directed) EXPECT_EQ(n, 1);
+    }
+    EXPECT_GT(remeshed, 0);
+    std::cout << spec << ": " << remeshed << " re-meshed sheets, " << slivers << " of " << total
+              << " triangles under 10 degrees\n";
+    EXPECT_LT(slivers, 0.1 * total);
+  }
+}
+
+TEST(MedialMesh, BoxSheetsAreExactRegions) {
+  const auto& run = medial_run("builtin:box:lx=6,ly=4,lz=2");
+  const auto& mo = run.medial;
+  int with_zero_radius = 0;
+  for (const auto& s : mo.surfaces) {
+    ASSERT_TRUE(s.remeshed);
+    const auto& fa = run.boundary.faces[mo.generators[s.generators[0]].members[0]];
+    const auto& fb = run.boundary.faces[mo.generators[s.generators[1]].members[0]];
+    if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
+      EXPECT_NEAR(s.area, 4.0 * 2.0, 1e-9);  // |x| <= 2, |y| <= 1 at z = 0
+      continue;
+    }
+    // Every other sheet ends on the convex edge between its two faces, with radius 0.
+    bool zero = false;
+    for (int p : s.points) zero = zero || mo.points[p].radius == 0;
+    with_zero_radius += zero;
+  }
+  EXPECT_EQ(with_zero_radius, 12);
 }
 
 TEST(MedialTopology, LBracketHas23Sheets) {
