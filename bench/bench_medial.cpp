@@ -56,8 +56,18 @@ void BM_MedialStage(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(f.samples.size());
 }
 
+/// The medial stage without re-meshing the sheets (the Voronoi analysis and exact refinement).
+void BM_MedialNoRemesh(benchmark::State& state) {
+  const Fixture& f = fixture(input_of(static_cast<int>(state.range(0))));
+  medial::MedialParams p;
+  p.remesh = false;
+  for (auto _ : state) benchmark::DoNotOptimize(medial::compute_medial_object(f.model, *f.exact, p));
+  state.SetLabel(input_of(static_cast<int>(state.range(0))));
+}
+
 }  // namespace
 
+BENCHMARK(BM_MedialNoRemesh)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Delaunay)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MedialStage)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();
