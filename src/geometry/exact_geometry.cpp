@@ -164,7 +164,10 @@ std::vector<std::vector<gp_Pnt2d>> chain_polylines(std::vector<std::vector<gp_Pn
 }
 }  // namespace
 
-ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : impl_(std::make_unique<ExactGeometryImpl>()) {
+std::unique_ptr<ExactGeometry> ExactGeometry::clone() const { return std::make_unique<ExactGeometry>(solid_, *model_); }
+
+ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model)
+    : impl_(std::make_unique<ExactGeometryImpl>()), solid_(solid), model_(&model) {
   const TopoDS_Shape& shape = solid.impl().shape;
   impl_->solid = shape;
   TopTools_IndexedMapOfShape fmap, emap, vmap;

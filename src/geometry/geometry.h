@@ -58,6 +58,8 @@ class ExactGeometry {
   ~ExactGeometry();
   ExactGeometry(const ExactGeometry&) = delete;
   ExactGeometry& operator=(const ExactGeometry&) = delete;
+  /// An independent instance on the same solid, for another thread.
+  std::unique_ptr<ExactGeometry> clone() const;
 
   /// Nearest critical point of the distance to face f's surface that lies inside the trimmed
   /// face (nullopt if none does), flagged `behind` when p is on the face's outer side. For a
@@ -80,6 +82,8 @@ class ExactGeometry {
 
  private:
   std::unique_ptr<ExactGeometryImpl> impl_;
+  Solid solid_;
+  const BoundaryModel* model_;
 };
 
 }  // namespace mhx::geometry

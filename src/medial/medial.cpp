@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -96,7 +97,16 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   if (samples.size() < 8) throw StageError("medial", "too few boundary samples; decrease the spacing");
   ctx.info("medial: " + std::to_string(samples.size()) + " boundary samples at spacing " + std::to_string(h));
   const Refiner refiner(model, exact, gens, params.contact_tolerance * diag);
-  VoronoiResult vor = voronoi_medial(samples, gens, refiner, model, ctx);
+  // One exact-geometry instance per extra worker (OpenCASCADE's projectors keep state).
+  std::vector<std::unique_ptr<geometry::ExactGeometry>> clones;
+  std::vector<std::unique_ptr<Refiner>> extra;
+  std::vector<const Refiner*> refiners{&refiner};
+  for (int t = 1; t < params.threads; ++t) {
+    clones.push_back(exact.clone());
+    extra.push_back(std::make_unique<Refiner>(model, *clones.back(), gens, params.contact_tolerance * diag));
+    refiners.push_back(extra.back().get());
+  }
+  VoronoiResult vor = voronoi_medial(samples, gens, refiners, model, ctx);
   mo.degeneracies = vor.degeneracies;
   const auto& balls = vor.balls;
 
@@ -328,8 +338,17 @@ MedialObject compute_medial_object(const geometry::BoundaryModel& model, const g
   if (mo.degeneracies.empty() && mo.surfaces.empty())
     throw StageError("medial", "found no medial surface (" + std::to_string(mo.samples) + " samples); try a smaller --spacing");
   if (params.remesh && mo.degeneracies.empty()) {
-    const Refiner refiner(model, exact, gens, params.contact_tolerance * model.diagonal);
-    remesh_sheets(mo, model, refiner, mo.spacing, ctx);
+    const double tol = params.contact_tolerance * model.diagonal;
+    const Refiner refiner(model, exact, gens, tol);
+    std::vector<std::unique_ptr<geometry::ExactGeometry>> clones;
+    std::vector<std::unique_ptr<Refiner>> extra;
+    std::vector<const Refiner*> refiners{&refiner};
+    for (int t = 1; t < params.threads; ++t) {
+      clones.push_back(exact.clone());
+      extra.push_back(std::make_unique<Refiner>(model, *clones.back(), gens, tol));
+      refiners.push_back(extra.back().get());
+    }
+    remesh_sheets(mo, model, refiners, mo.spacing, ctx);
   }
   return mo;
 }

@@ -24,6 +24,10 @@ struct MedialParams {
   int min_surface_triangles = 3;
   /// Re-mesh sheets that touch a planar face as clean constrained-Delaunay meshes.
   bool remesh = true;
+  /// Worker threads for the exact refinement and the footprint maps. Each worker always takes
+  /// the same share of the work, so a run is repeatable for a given count; OpenCASCADE's
+  /// projectors start from their previous answer, so the last digits can differ between counts.
+  int threads = 2;
 };
 
 /// \brief Computes the medial object. Throws StageError("medial", ...) on failure.

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "medial/medial.h"
@@ -98,6 +99,22 @@ struct VoronoiResult {
   int cells = 0;                                ///< finite Delaunay cells
 };
 
+/// Runs fn(worker, i) for i in [0, n) on `workers` threads (worker w takes i ≡ w mod workers).
+/// Results must be stored by i, so that the outcome does not depend on the scheduling.
+template <class Fn>
+void parallel_for(std::size_t n, std::size_t workers, Fn fn) {
+  if (workers <= 1 || n < 64) {
+    for (std::size_t i = 0; i < n; ++i) fn(std::size_t{0}, i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      for (std::size_t i = w; i < n; i += workers) fn(w, i);
+    });
+  for (auto& t : pool) t.join();
+}
+
 /// A triangulation of a planar domain.
 struct Mesh2d {
   std::vector<Eigen::Vector2d> points;
@@ -113,14 +130,16 @@ bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops
 /// Replaces the Voronoi-fan mesh of every sheet with a planar generator by a clean mesh of its
 /// footprint on that plane, lifted onto the exact sheet; sheets that cannot be re-meshed keep
 /// their fan mesh. Unreferenced points are dropped at the end.
-void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h,
-                   const Context& ctx);
+void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const std::vector<const Refiner*>& refiners,
+                   double h, const Context& ctx);
 
 /// Bare Delaunay triangulation of the sample points (for benchmarks); returns the cell count.
 std::size_t delaunay_cells(const std::vector<Sample>& samples);
 
 /// Delaunay of the samples, candidate cells refined with `refiner`, facets collected.
-VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens, const Refiner& refiner,
-                             const geometry::BoundaryModel& model, const Context& ctx);
+/// `refiners` holds one refiner per worker thread (the first one is used for sequential work).
+VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens,
+                             const std::vector<const Refiner*>& refiners, const geometry::BoundaryModel& model,
+                             const Context& ctx);
 
 }  // namespace mhx::medial::detail

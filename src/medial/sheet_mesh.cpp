@@ -151,8 +151,8 @@ class FootprintMap {
 
 }  // namespace
 
-void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, double h,
-                   const Context& ctx) {
+void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const std::vector<const Refiner*>& refiners,
+                   double h, const Context& ctx) {
   // Sheets the Voronoi pass found, by generator pair.
   std::map<std::pair<int, int>, std::vector<int>> by_pair;
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
@@ -180,11 +180,12 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
     const auto loops = face_loops(model, fa, P);
     Mesh2d m;
     if (loops.empty() || !triangulate_loops_2d(loops, h, m)) continue;
-    const FootprintMap map(mo, model, refiner, static_cast<int>(ga), P);
+    std::vector<FootprintMap> maps;
+    for (const Refiner* r : refiners) maps.emplace_back(mo, model, *r, static_cast<int>(ga), P);
 
-    // Label every vertex; cut every edge whose ends differ.
+    // Label every vertex (in parallel); cut every edge whose ends differ.
     std::vector<Growth> vg(m.points.size());
-    for (size_t i = 0; i < m.points.size(); ++i) vg[i] = map.grow(m.points[i]);
+    parallel_for(m.points.size(), maps.size(), [&](size_t w, size_t i) { vg[i] = maps[w].grow(m.points[i]); });
     if (getenv("MHX_DEBUG")) {
       std::map<int, int> hist;
       for (auto& g : vg) hist[g.label]++;
@@ -193,26 +194,35 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       fprintf(stderr, "\n");
     }
     struct Cut {
-      Eigen::Vector2d q;
+      Eigen::Vector2d q = Eigen::Vector2d::Zero();
     };
+    // Every mesh edge whose ends carry two labels is cut where the label switches, by bisection
+    // (between two labels only their two radii matter: the smaller one wins); in parallel.
     std::map<std::pair<int, int>, Cut> cuts;
-    auto cut = [&](int i, int j) -> const Cut& {
-      const auto key = std::make_pair(std::min(i, j), std::max(i, j));
-      auto it = cuts.find(key);
-      if (it != cuts.end()) return it->second;
+    for (const auto& t : m.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int i = t[k], j = t[(k + 1) % 3];
+        if (vg[i].label != vg[j].label && vg[i].label >= 0 && vg[j].label >= 0)
+          cuts.emplace(std::make_pair(std::min(i, j), std::max(i, j)), Cut{});
+      }
+    std::vector<std::map<std::pair<int, int>, Cut>::iterator> todo;
+    for (auto it = cuts.begin(); it != cuts.end(); ++it) todo.push_back(it);
+    parallel_for(todo.size(), refiners.size(), [&](size_t w, size_t n) {
+      const auto key = todo[n]->first;
       Eigen::Vector2d a = m.points[key.first], b = m.points[key.second];
       const int la = vg[key.first].label, lb = vg[key.second].label;
-      // Between two labels only the two radii matter: the smaller one wins.
       const Vec3 dir = -P.n;
       for (int k = 0; k < 24; ++k) {
         const Eigen::Vector2d mid = 0.5 * (a + b);
         const Vec3 q = P.to3d(mid);
-        const auto ra = grow_to(refiner, la, q, dir, vg[key.first].r), rb = grow_to(refiner, lb, q, dir, vg[key.second].r);
+        const auto ra = grow_to(*refiners[w], la, q, dir, vg[key.first].r);
+        const auto rb = grow_to(*refiners[w], lb, q, dir, vg[key.second].r);
         const bool a_side = ra && (!rb || *ra <= *rb);
         (a_side ? a : b) = mid;
       }
-      return cuts.emplace(key, Cut{0.5 * (a + b)}).first->second;
-    };
+      todo[n]->second.q = 0.5 * (a + b);
+    });
+    auto cut = [&](int i, int j) -> const Cut& { return cuts.at(std::make_pair(std::min(i, j), std::max(i, j))); };
 
     // Pieces per label: polygons in 2D, as lists of point keys (mesh vertex, cut, centre).
     std::map<int, std::vector<std::vector<Eigen::Vector2d>>> pieces;
@@ -282,9 +292,12 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       // Lift: the ball tangent to A at q meeting `label`; all its contacts, exactly.
       std::vector<MedialPoint> lifted;
       std::vector<char> valid;
-      for (const auto& q2 : pts) {
-        const Vec3 q = P.to3d(q2), dir = -P.n;
-        const auto r = grow_to(refiner, label, q, dir, 0.0);
+      lifted.resize(pts.size());
+      valid.assign(pts.size(), 0);
+      parallel_for(pts.size(), refiners.size(), [&](size_t w, size_t n) {
+        const Refiner& rf = *refiners[w];
+        const Vec3 q = P.to3d(pts[n]), dir = -P.n;
+        const auto r = grow_to(rf, label, q, dir, 0.0);
         MedialPoint mp;
         bool good = r.has_value();
         if (good && *r <= 1e-7 * model.diagonal) {  // on a convex edge of A: a ball of radius 0
@@ -292,16 +305,16 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
           mp.touches = {{EntityRef{mo.generators[ga].kind, fa}, Vec3::Zero()},
                         {EntityRef{mo.generators[label].kind, mo.generators[label].members[0]}, Vec3::Zero()}};
         } else if (good) {
-          const Refined b = refiner.ball_at(q + *r * dir);
+          const Refined b = rf.ball_at(q + *r * dir);
           good = b.valid && b.r > *r - 1e-6 * model.diagonal;
           mp.position = b.c;
           mp.radius = b.r;
           for (const auto& c : b.contacts) mp.touches.push_back({c.entity, c.foot - b.c});
         }
         std::sort(mp.touches.begin(), mp.touches.end(), [](const Touch& a, const Touch& b) { return a.entity < b.entity; });
-        lifted.push_back(std::move(mp));
-        valid.push_back(good);
-      }
+        lifted[n] = std::move(mp);
+        valid[n] = good;
+      });
       {
         std::vector<std::array<int, 3>> kept;
         for (const auto& t : s.triangles)

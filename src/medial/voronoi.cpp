@@ -46,8 +46,10 @@ std::size_t delaunay_cells(const std::vector<Sample>& samples) {
   return dt.number_of_finite_cells();
 }
 
-VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens, const Refiner& refiner,
-                             const geometry::BoundaryModel& model, const Context& ctx) {
+VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const GeneratorSet& gens,
+                             const std::vector<const Refiner*>& refiners, const geometry::BoundaryModel& model,
+                             const Context& ctx) {
+  const Refiner& refiner = *refiners.front();
   VoronoiResult out;
   std::vector<std::pair<Point, int>> pts;
   pts.reserve(samples.size());
@@ -73,8 +75,13 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
 
   std::map<int, Degeneracy> degenerate;  // by face
   const double diag = model.diagonal;
+  struct Job {
+    size_t cell;
+    Vec3 c;
+    std::vector<int> gset;
+  };
+  std::vector<Job> jobs;
   for (size_t ci = 0; ci < cells.size(); ++ci) {
-    if (ci % 4096 == 0) ctx.report("medial: refining Voronoi vertices", static_cast<double>(ci) / cells.size());
     auto cell = cells[ci];
     std::array<const Sample*, 4> s;
     std::vector<int> gset;
@@ -113,10 +120,18 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
       if (d.count++ == 0) d.example = c;
       continue;
     }
-    Refined ball = refiner.refine(c, gset);
-    if (!ball.valid) continue;
-    cell->info() = static_cast<int>(out.balls.size());
-    out.balls.push_back(std::move(ball));
+    jobs.push_back({ci, c, std::move(gset)});
+  }
+  // The exact refinement, in parallel; results kept in cell order.
+  std::vector<Refined> refined(jobs.size());
+  parallel_for(jobs.size(), refiners.size(), [&](size_t w, size_t j) {
+    if (w == 0 && j % 4096 == 0) ctx.report("medial: refining Voronoi vertices", static_cast<double>(j) / jobs.size());
+    refined[j] = refiners[w]->refine(jobs[j].c, jobs[j].gset);
+  });
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    if (!refined[j].valid) continue;
+    cells[jobs[j].cell]->info() = static_cast<int>(out.balls.size());
+    out.balls.push_back(std::move(refined[j]));
   }
   for (auto& [f, d] : degenerate)
     if (d.count >= 3) out.degeneracies.push_back(d);

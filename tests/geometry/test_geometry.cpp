@@ -87,7 +87,9 @@ TEST(Geometry, ConcaveEdgesAreFound) {
   EXPECT_EQ(model_of("builtin:block_hole").concave_edge_count(), 0);
   const auto l = model_of("builtin:l_bracket");
   for (const auto& e : l.edges)
-    if (e.convexity == Convexity::Concave) EXPECT_NEAR(e.dihedral_deg, 270, 1e-6);
+    if (e.convexity == Convexity::Concave) {
+      EXPECT_NEAR(e.dihedral_deg, 270, 1e-6);
+    }
 }
 
 TEST(Geometry, PentagonalPrismDihedralAngles) {
