@@ -23,14 +23,14 @@ const Fixture& fixture(const std::string& input) {
   static std::map<std::string, Fixture> cache;
   auto it = cache.find(input);
   if (it != cache.end()) return it->second;
-  Fixture f;
+  Fixture& f = cache[input];  // filled in place: ExactGeometry keeps a pointer to the model
   f.solid = geometry::load_solid(input);
   f.model = geometry::build_boundary_model(f.solid);
   f.exact = std::make_unique<geometry::ExactGeometry>(f.solid, f.model);
   const auto mo = medial::compute_medial_object(f.model, *f.exact, {});
   const auto gens = medial::detail::make_generators(f.model);
   f.samples = medial::detail::sample_boundary(f.model, *f.exact, gens, mo.spacing, 1);
-  return cache.emplace(input, std::move(f)).first->second;
+  return f;
 }
 
 std::string input_of(int i) {

@@ -51,7 +51,8 @@ struct Foot {
 struct ExactGeometryImpl;
 
 /// \brief Exact closest-point queries on the CAD geometry of a solid.
-/// Not thread-safe (OpenCASCADE's projectors keep state): one instance per thread.
+/// Not thread-safe (OpenCASCADE's projectors keep state): one instance per thread (clone()).
+/// Keeps a pointer to `model`, which must outlive it and stay where it is.
 class ExactGeometry {
  public:
   ExactGeometry(const Solid& solid, const BoundaryModel& model);
