@@ -33,6 +33,28 @@ struct UnionFind {
   }
 };
 
+/// One refiner per worker thread, each over its own exact-geometry instance (OpenCASCADE's
+/// projectors keep state); the first uses the caller's.
+class RefinerPool {
+ public:
+  RefinerPool(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact, const GeneratorSet& gens,
+              const MedialParams& params) {
+    const double tol = params.contact_tolerance * model.diagonal;
+    for (int t = 0; t < std::max(1, params.threads); ++t) {
+      if (t > 0) clones_.push_back(exact.clone());
+      owned_.push_back(std::make_unique<Refiner>(model, t == 0 ? exact : *clones_.back(), gens, tol));
+      all_.push_back(owned_.back().get());
+    }
+  }
+  const Refiner& first() const { return *all_.front(); }
+  const std::vector<const Refiner*>& all() const { return all_; }
+
+ private:
+  std::vector<std::unique_ptr<geometry::ExactGeometry>> clones_;
+  std::vector<std::unique_ptr<Refiner>> owned_;
+  std::vector<const Refiner*> all_;
+};
+
 std::vector<int> generators_of(const Refined& b) {
   std::vector<int> g;
   for (const auto& c : b.contacts) g.push_back(c.generator);
@@ -96,17 +118,9 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   mo.samples = static_cast<int>(samples.size());
   if (samples.size() < 8) throw StageError("medial", "too few boundary samples; decrease the spacing");
   ctx.info("medial: " + std::to_string(samples.size()) + " boundary samples at spacing " + std::to_string(h));
-  const Refiner refiner(model, exact, gens, params.contact_tolerance * diag);
-  // One exact-geometry instance per extra worker (OpenCASCADE's projectors keep state).
-  std::vector<std::unique_ptr<geometry::ExactGeometry>> clones;
-  std::vector<std::unique_ptr<Refiner>> extra;
-  std::vector<const Refiner*> refiners{&refiner};
-  for (int t = 1; t < params.threads; ++t) {
-    clones.push_back(exact.clone());
-    extra.push_back(std::make_unique<Refiner>(model, *clones.back(), gens, params.contact_tolerance * diag));
-    refiners.push_back(extra.back().get());
-  }
-  VoronoiResult vor = voronoi_medial(samples, gens, refiners, model, ctx);
+  const RefinerPool pool(model, exact, gens, params);
+  const Refiner& refiner = pool.first();
+  VoronoiResult vor = voronoi_medial(samples, gens, pool.all(), model, ctx);
   mo.degeneracies = vor.degeneracies;
   const auto& balls = vor.balls;
 
@@ -338,17 +352,8 @@ MedialObject compute_medial_object(const geometry::BoundaryModel& model, const g
   if (mo.degeneracies.empty() && mo.surfaces.empty())
     throw StageError("medial", "found no medial surface (" + std::to_string(mo.samples) + " samples); try a smaller --spacing");
   if (params.remesh && mo.degeneracies.empty()) {
-    const double tol = params.contact_tolerance * model.diagonal;
-    const Refiner refiner(model, exact, gens, tol);
-    std::vector<std::unique_ptr<geometry::ExactGeometry>> clones;
-    std::vector<std::unique_ptr<Refiner>> extra;
-    std::vector<const Refiner*> refiners{&refiner};
-    for (int t = 1; t < params.threads; ++t) {
-      clones.push_back(exact.clone());
-      extra.push_back(std::make_unique<Refiner>(model, *clones.back(), gens, tol));
-      refiners.push_back(extra.back().get());
-    }
-    remesh_sheets(mo, model, refiners, mo.spacing, ctx);
+    const RefinerPool pool(model, exact, gens, params);
+    remesh_sheets(mo, model, pool.all(), mo.spacing, ctx);
   }
   return mo;
 }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -19,7 +20,9 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / "mhx_cli";
+  // Own files per process and call: CTest runs the test cases of this binary in parallel.
+  static int calls = 0;
+  const fs::path dir = fs::temp_directory_path() / ("mhx_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
   fs::create_directories(dir);
   const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
   const std::string cmd = std::string(MEDIALHEX_BINARY) + " " + args + " >" + out + " 2>" + err;
@@ -30,7 +33,9 @@ Result run(const std::string& args) {
     ss << f.rdbuf();
     return ss.str();
   };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  Result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  fs::remove_all(dir);
+  return r;
 }
 
 std::string slurp(const fs::path& p) {
