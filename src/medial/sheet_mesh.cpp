@@ -11,9 +11,6 @@
 #include <numeric>
 #include <map>
 #include <set>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
 
 #include "medial/medial_internal.h"
 
@@ -186,13 +183,6 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
     // Label every vertex (in parallel); cut every edge whose ends differ.
     std::vector<Growth> vg(m.points.size());
     parallel_for(m.points.size(), maps.size(), [&](size_t w, size_t i) { vg[i] = maps[w].grow(m.points[i]); });
-    if (getenv("MHX_DEBUG")) {
-      std::map<int, int> hist;
-      for (auto& g : vg) hist[g.label]++;
-      fprintf(stderr, "face %d: %zu vertices;", fa, m.points.size());
-      for (auto& [l, c] : hist) fprintf(stderr, " %d:%d", l, c);
-      fprintf(stderr, "\n");
-    }
     struct Cut {
       Eigen::Vector2d q = Eigen::Vector2d::Zero();
     };
