@@ -185,33 +185,83 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
     parallel_for(m.points.size(), maps.size(), [&](size_t w, size_t i) { vg[i] = maps[w].grow(m.points[i]); });
     struct Cut {
       Eigen::Vector2d q = Eigen::Vector2d::Zero();
+      double t = 0.5;  ///< where along the edge (min index → max index)
     };
     // Every mesh edge whose ends carry two labels is cut where the label switches, by bisection
     // (between two labels only their two radii matter: the smaller one wins); in parallel.
-    std::map<std::pair<int, int>, Cut> cuts;
-    for (const auto& t : m.triangles)
-      for (int k = 0; k < 3; ++k) {
-        const int i = t[k], j = t[(k + 1) % 3];
-        if (vg[i].label != vg[j].label && vg[i].label >= 0 && vg[j].label >= 0)
-          cuts.emplace(std::make_pair(std::min(i, j), std::max(i, j)), Cut{});
-      }
-    std::vector<std::map<std::pair<int, int>, Cut>::iterator> todo;
-    for (auto it = cuts.begin(); it != cuts.end(); ++it) todo.push_back(it);
-    parallel_for(todo.size(), refiners.size(), [&](size_t w, size_t n) {
-      const auto key = todo[n]->first;
-      Eigen::Vector2d a = m.points[key.first], b = m.points[key.second];
-      const int la = vg[key.first].label, lb = vg[key.second].label;
-      const Vec3 dir = -P.n;
+    const Vec3 dir = -P.n;
+    auto bisect = [&](const Refiner& rf, int i, int j) {
+      Eigen::Vector2d a = m.points[i], b = m.points[j];
+      const int la = vg[i].label, lb = vg[j].label;
       for (int k = 0; k < 24; ++k) {
         const Eigen::Vector2d mid = 0.5 * (a + b);
         const Vec3 q = P.to3d(mid);
-        const auto ra = grow_to(*refiners[w], la, q, dir, vg[key.first].r);
-        const auto rb = grow_to(*refiners[w], lb, q, dir, vg[key.second].r);
-        const bool a_side = ra && (!rb || *ra <= *rb);
-        (a_side ? a : b) = mid;
+        const auto ra = grow_to(rf, la, q, dir, vg[i].r);
+        const auto rb = grow_to(rf, lb, q, dir, vg[j].r);
+        (ra && (!rb || *ra <= *rb) ? a : b) = mid;
       }
-      todo[n]->second.q = 0.5 * (a + b);
-    });
+      Cut c;
+      c.q = 0.5 * (a + b);
+      const double len = (m.points[j] - m.points[i]).norm();
+      c.t = (c.q - m.points[i]).norm() / std::max(len, 1e-300);
+      // A switch at an end (a vertex moved onto the seam) is that vertex, exactly.
+      if (c.t < 1e-5) c.q = m.points[i], c.t = 0;
+      if (c.t > 1 - 1e-5) c.q = m.points[j], c.t = 1;
+      return c;
+    };
+    std::map<std::pair<int, int>, Cut> cuts;
+    auto compute_cuts = [&](const std::vector<std::pair<int, int>>& edges) {
+      std::vector<Cut> out(edges.size());
+      parallel_for(edges.size(), refiners.size(),
+                   [&](size_t w, size_t n) { out[n] = bisect(*refiners[w], edges[n].first, edges[n].second); });
+      for (size_t n = 0; n < edges.size(); ++n) cuts[edges[n]] = out[n];
+    };
+    auto edges_to_cut = [&](const std::vector<char>* only) {
+      std::set<std::pair<int, int>> e;
+      for (const auto& t : m.triangles)
+        for (int k = 0; k < 3; ++k) {
+          const int i = std::min(t[k], t[(k + 1) % 3]), j = std::max(t[k], t[(k + 1) % 3]);
+          if (vg[i].label == vg[j].label || vg[i].label < 0 || vg[j].label < 0) continue;
+          if (only && !(*only)[i] && !(*only)[j]) continue;
+          e.emplace(i, j);
+        }
+      return std::vector<std::pair<int, int>>(e.begin(), e.end());
+    };
+    compute_cuts(edges_to_cut(nullptr));
+    // A switch close to an inner vertex would leave a sliver: move the vertex onto the seam
+    // (it keeps its label; the cuts next to it then fall on it), when no triangle flips.
+    {
+      std::vector<std::vector<int>> around(m.points.size());
+      for (size_t t = 0; t < m.triangles.size(); ++t)
+        for (int k : m.triangles[t]) around[k].push_back(static_cast<int>(t));
+      std::vector<char> moved(m.points.size(), 0), frozen(m.points.size(), 0);
+      // Junction triangles (three labels) keep their vertices, and so do their neighbours.
+      for (const auto& t : m.triangles)
+        if (vg[t[0]].label != vg[t[1]].label && vg[t[1]].label != vg[t[2]].label && vg[t[0]].label != vg[t[2]].label)
+          for (int k : t)
+            for (int n : around[k])
+              for (int x : m.triangles[n]) frozen[x] = 1;
+      for (const auto& [e, c] : cuts) {
+        const int v = c.t < 0.2 ? e.first : (c.t > 0.8 ? e.second : -1);
+        if (v < 0 || m.on_constraint[v] || frozen[v]) continue;
+        bool ok = true;
+        for (int t : around[v]) {
+          std::array<Eigen::Vector2d, 3> q;
+          for (int k = 0; k < 3; ++k) q[k] = m.triangles[t][k] == v ? c.q : m.points[m.triangles[t][k]];
+          const double area2 = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+          ok = ok && area2 > 1e-6 * h * h;
+        }
+        if (!ok) continue;
+        m.points[v] = c.q;
+        moved[v] = 1;
+        for (int t : around[v])
+          for (int k : m.triangles[t]) frozen[k] = 1;
+      }
+      for (size_t v = 0; v < m.points.size(); ++v)
+        if (moved[v])
+          if (const auto r = grow_to(*refiners.front(), vg[v].label, P.to3d(m.points[v]), dir, vg[v].r)) vg[v].r = *r;
+      compute_cuts(edges_to_cut(&moved));
+    }
     auto cut = [&](int i, int j) -> const Cut& { return cuts.at(std::make_pair(std::min(i, j), std::max(i, j))); };
 
     // Pieces per label: polygons in 2D, as lists of point keys (mesh vertex, cut, centre).

@@ -220,7 +220,7 @@ TEST(MedialMesh, RemeshedSheetsAreCleanOrientedManifolds) {
     EXPECT_GT(remeshed, 0);
     std::cout << spec << ": " << remeshed << " re-meshed sheets, " << slivers << " of " << total
               << " triangles under 10 degrees\n";
-    EXPECT_LT(slivers, 0.1 * total);
+    EXPECT_LT(slivers, 0.03 * total);
   }
 }
 
