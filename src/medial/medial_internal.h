@@ -118,7 +118,6 @@ void parallel_for(std::size_t n, std::size_t workers, Fn fn) {
 /// A triangulation of a planar domain.
 struct Mesh2d {
   std::vector<Eigen::Vector2d> points;
-  std::vector<int> loop_point;                 ///< index into the concatenated loop points, -1: new
   std::vector<bool> on_constraint;             ///< the point lies on a loop
   std::vector<std::array<int, 3>> triangles;   ///< counter-clockwise
 };

@@ -73,8 +73,9 @@ std::vector<std::vector<Eigen::Vector2d>> face_loops(const geometry::BoundaryMod
 }
 
 /// Solves dist(q + r m, G) = r for r by Newton's method from r0 (m: unit inward normal);
-/// in closed form when G is a plane.
-std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0) {
+/// in closed form when G is a plane. `foot`, if given, receives the contact point on G.
+std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0,
+                              Vec3* foot = nullptr) {
   const Generator& gen = refiner.generators().generators[g];
   const auto& model = refiner.model();
   if (gen.kind == EntityKind::Face && model.faces[gen.members[0]].type == geometry::SurfaceType::Plane) {
@@ -86,6 +87,7 @@ std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, cons
     if (!(r >= 0)) return std::nullopt;
     const auto ct = refiner.contact(g, q + r * m);  // the foot must lie inside the trimmed face
     if (!ct || ct->behind || std::abs(ct->distance - r) > 1e-9 * model.diagonal) return std::nullopt;
+    if (foot) *foot = ct->foot;
     return r;
   }
   double r = std::max(r0, 0.0);
@@ -94,7 +96,10 @@ std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, cons
     const auto ct = refiner.contact(g, c);
     if (!ct || ct->behind) return std::nullopt;
     const double f = ct->distance - r;
-    if (std::abs(f) < 1e-14 * std::max(1.0, r) + 1e-15) return r;
+    if (std::abs(f) < 1e-14 * std::max(1.0, r) + 1e-15) {
+      if (foot) *foot = ct->foot;
+      return r;
+    }
     const Vec3 t = (ct->foot - c) / std::max(ct->distance, 1e-300);
     const double df = -t.dot(m) - 1;  // d/dr of dist(q + r m, G) - r
     if (std::abs(df) < 1e-12) return std::nullopt;
@@ -127,11 +132,11 @@ class FootprintMap {
     std::sort(order.begin(), order.end());
     for (const auto& [dist, g] : order) {
       if (dist > 2 * best.r) break;
-      const auto r0 = grow_to(refiner_, g, q, m, std::isfinite(best.r) ? best.r : 0.0);
+      Vec3 foot;
+      const auto r0 = grow_to(refiner_, g, q, m, std::isfinite(best.r) ? best.r : 0.0, &foot);
       if (!r0) continue;
       // A generator touching A at q itself (its own concave edge) is not a second contact.
-      const auto ct = refiner_.contact(g, q + *r0 * m);
-      if (!ct || (ct->foot - q).norm() < 1e-9 * model_.diagonal) continue;
+      if ((foot - q).norm() < 1e-9 * model_.diagonal) continue;
       if (*r0 < best.r) best = {g, *r0};
     }
     if (!std::isfinite(best.r)) best = {};

@@ -62,14 +62,11 @@ void mark_domain(CDT& cdt) {
 
 bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops, double h, Mesh2d& out) {
   CDT cdt;
-  int id = 0;
-  std::map<CDT::Vertex*, int> loop_index;  // index over all loop points (first one if repeated)
   for (const auto& loop : loops) {
     if (loop.size() < 3) return false;
     std::vector<CDT::Vertex_handle> vh;
     for (const auto& p : loop) {
       auto v = cdt.insert(CDT::Point(p.x(), p.y()));
-      loop_index.emplace(&*v, id++);
       vh.push_back(v);
     }
     for (size_t k = 0; k < vh.size(); ++k)
@@ -100,8 +97,6 @@ bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops
       auto [it, fresh] = index.emplace(&*v, static_cast<int>(out.points.size()));
       if (fresh) {
         out.points.emplace_back(v->point().x(), v->point().y());
-        const auto li = loop_index.find(&*v);
-        out.loop_point.push_back(li == loop_index.end() ? -1 : li->second);
         out.on_constraint.push_back(false);
       }
       t[k] = it->second;
