@@ -11,6 +11,7 @@
 #include <ElSLib.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <GeomAdaptor_Curve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Plane.hxx>
 #include <Geom_Surface.hxx>
@@ -22,6 +23,7 @@
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 
@@ -92,6 +94,52 @@ class PlanarFaceGrid {
   bool built_ = false;
 };
 
+/// Exact in/out for a planar face from its wires in (u, v): the grid answers most queries; near
+/// the border the even-odd rule over the wire polygons decides, which is exact where the nearest
+/// wire piece is a straight edge and where the point is farther from a curved edge's chords than
+/// their sag. Only points within that sag band are left to OpenCASCADE's classifier.
+class PlanarFaceClassifier {
+ public:
+  enum State : char { Out = 0, In = 1, Unknown = 2 };
+  struct Segment {
+    gp_Pnt2d a, b;
+    double band;  ///< 0 on straight edges; twice the chord sag (plus tolerance) on curved ones
+  };
+  PlanarFaceClassifier(std::vector<std::vector<Segment>> loops, double on_tol, double pad) : loops_(std::move(loops)), on_tol_(on_tol) {
+    std::vector<std::vector<gp_Pnt2d>> polys;
+    for (const auto& l : loops_) {
+      polys.emplace_back();
+      for (const auto& s : l) polys.back().push_back(s.a);
+    }
+    grid_.build(polys, pad);
+  }
+  State classify(double u, double v) const {
+    switch (grid_.state(u, v)) {
+      case PlanarFaceGrid::In: return In;
+      case PlanarFaceGrid::Out: return Out;
+      default: break;
+    }
+    bool inside = false;
+    for (const auto& l : loops_)
+      for (const auto& s : l) {
+        const double ax = s.a.X(), ay = s.a.Y(), bx = s.b.X(), by = s.b.Y();
+        if ((ay > v) != (by > v) && u < (bx - ax) * (v - ay) / (by - ay) + ax) inside = !inside;
+        const double ex = bx - ax, ey = by - ay, len2 = ex * ex + ey * ey;
+        const double t = len2 > 0 ? std::clamp(((u - ax) * ex + (v - ay) * ey) / len2, 0.0, 1.0) : 0.0;
+        const double dx = u - (ax + t * ex), dy = v - (ay + t * ey);
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (d <= on_tol_) return In;          // on the border: not outside, as the classifier says
+        if (d <= s.band) return Unknown;      // between a curved edge and its chords
+      }
+    return inside ? In : Out;
+  }
+
+ private:
+  std::vector<std::vector<Segment>> loops_;
+  double on_tol_;
+  PlanarFaceGrid grid_;
+};
+
 struct FaceQuery {
   TopoDS_Face face;
   Handle(Geom_Surface) surface;
@@ -101,13 +149,16 @@ struct FaceQuery {
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
   std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
   gp_Dir plane_normal;                      ///< outward normal, planes only
-  PlanarFaceGrid grid;                      ///< fast in/out for planes
+  std::shared_ptr<const PlanarFaceClassifier> planar;  ///< fast in/out for planes (shared by clones)
   bool outside(double u, double v) const {
-    switch (grid.state(u, v)) {
-      case PlanarFaceGrid::In: return false;
-      case PlanarFaceGrid::Out: return true;
-      default: return classifier->Perform(gp_Pnt2d(u, v)) == TopAbs_OUT;
+    if (planar) {
+      switch (planar->classify(u, v)) {
+        case PlanarFaceClassifier::In: return false;
+        case PlanarFaceClassifier::Out: return true;
+        default: break;
+      }
     }
+    return classifier->Perform(gp_Pnt2d(u, v)) == TopAbs_OUT;
   }
 };
 
@@ -135,38 +186,51 @@ double box_distance(const Box3& b, const Vec3& p) { return (p - p.cwiseMax(b.min
 }  // namespace
 
 namespace {
-/// Chains open 2D polylines into closed loops by matching end points; empty if they don't close.
-std::vector<std::vector<gp_Pnt2d>> chain_polylines(std::vector<std::vector<gp_Pnt2d>> pieces, double tol) {
-  std::vector<std::vector<gp_Pnt2d>> loops;
+using Piece = std::vector<PlanarFaceClassifier::Segment>;
+
+Piece reversed(const Piece& p) {
+  Piece r;
+  for (auto it = p.rbegin(); it != p.rend(); ++it) r.push_back({it->b, it->a, it->band});
+  return r;
+}
+
+/// Chains open 2D pieces (one per edge) into closed loops by matching end points; empty if they
+/// don't all close up.
+std::vector<Piece> chain_pieces(const std::vector<Piece>& pieces, double tol) {
+  std::vector<Piece> loops;
   std::vector<char> used(pieces.size(), 0);
   for (size_t s = 0; s < pieces.size(); ++s) {
     if (used[s]) continue;
     used[s] = 1;
-    std::vector<gp_Pnt2d> loop = pieces[s];
-    while (loop.front().Distance(loop.back()) > tol) {
+    Piece loop = pieces[s];
+    while (loop.front().a.Distance(loop.back().b) > tol) {
       bool found = false;
       for (size_t k = 0; k < pieces.size() && !found; ++k) {
         if (used[k]) continue;
-        if (pieces[k].front().Distance(loop.back()) <= tol) {
-          loop.insert(loop.end(), pieces[k].begin() + 1, pieces[k].end());
+        if (pieces[k].front().a.Distance(loop.back().b) <= tol) {
+          loop.insert(loop.end(), pieces[k].begin(), pieces[k].end());
           used[k] = found = true;
-        } else if (pieces[k].back().Distance(loop.back()) <= tol) {
-          loop.insert(loop.end(), pieces[k].rbegin() + 1, pieces[k].rend());
+        } else if (pieces[k].back().b.Distance(loop.back().b) <= tol) {
+          const Piece r = reversed(pieces[k]);
+          loop.insert(loop.end(), r.begin(), r.end());
           used[k] = found = true;
         }
       }
       if (!found) return {};
     }
-    loop.pop_back();
     if (loop.size() >= 3) loops.push_back(std::move(loop));
   }
   return loops;
 }
 }  // namespace
 
-std::unique_ptr<ExactGeometry> ExactGeometry::clone() const { return std::make_unique<ExactGeometry>(solid_, *model_); }
+std::unique_ptr<ExactGeometry> ExactGeometry::clone() const {
+  return std::unique_ptr<ExactGeometry>(new ExactGeometry(solid_, *model_, impl_.get()));
+}
 
-ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model)
+ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : ExactGeometry(solid, model, nullptr) {}
+
+ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryImpl* share)
     : impl_(std::make_unique<ExactGeometryImpl>()), solid_(solid), model_(&model) {
   const TopoDS_Shape& shape = solid.impl().shape;
   impl_->solid = shape;
@@ -176,6 +240,25 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model)
   TopExp::MapShapes(shape, TopAbs_VERTEX, vmap);
   if (fmap.Extent() != static_cast<int>(model.faces.size()) || emap.Extent() != static_cast<int>(model.edges.size()))
     throw StageError("geometry", "boundary model does not match the solid");
+  impl_->edges.resize(emap.Extent());
+  std::vector<double> edge_sag(emap.Extent(), 0.0);  ///< largest chord sag of the polyline; 0 for lines
+  for (int i = 1; i <= emap.Extent(); ++i) {
+    EdgeQuery& q = impl_->edges[i - 1];
+    q.edge = TopoDS::Edge(emap(i));
+    if (BRep_Tool::Degenerated(q.edge)) continue;
+    q.curve = BRep_Tool::Curve(q.edge, q.first, q.last);
+    if (q.curve.IsNull()) continue;
+    q.projector = std::make_unique<GeomAPI_ProjectPointOnCurve>();
+    q.projector->Init(q.curve, q.first, q.last);
+    if (share || GeomAdaptor_Curve(q.curve).GetType() == GeomAbs_Line) continue;
+    const auto& pl = model.edges[i - 1].polyline;
+    for (size_t k = 0; k + 1 < pl.size(); ++k) {
+      const Vec3 mid = 0.5 * (pl[k] + pl[k + 1]);
+      q.projector->Perform(pnt(mid));
+      edge_sag[i - 1] = std::max(edge_sag[i - 1], q.projector->NbPoints() > 0 ? q.projector->LowerDistance()
+                                                                              : (pl[k + 1] - pl[k]).norm());
+    }
+  }
   BRep_Builder builder;
   builder.MakeCompound(impl_->boundary);
   impl_->faces.resize(fmap.Extent());
@@ -197,45 +280,43 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model)
     }
     q.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(q.face, 1e-9);
     q.normals = std::make_unique<BRepGProp_Face>(q.face);
-    if (q.plane) {
-      gp_Pnt tmp;
-      gp_Vec n;
-      q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
-      q.plane_normal = gp_Dir(n);
-      // The face's wires in (u, v), from the edge polylines, for the grid.
-      std::vector<std::vector<gp_Pnt2d>> loops;
-      for (EdgeId e : model.faces[i - 1].edges) {
-        const auto& pl = model.edges[e.index()].polyline;
-        if (pl.size() < 2) continue;
-        std::vector<gp_Pnt2d> seg;
-        for (const auto& p : pl) {
-          double u, v;
-          ElSLib::Parameters(q.pln, gp_Pnt(p.x(), p.y(), p.z()), u, v);
-          seg.emplace_back(u, v);
-        }
-        loops.push_back(std::move(seg));
-      }
-      // Edge polylines are not chained into wires here; the even-odd rule needs closed loops,
-      // so the grid is built only when every edge polyline closes up with the others.
-      std::vector<std::vector<gp_Pnt2d>> wires = chain_polylines(loops, 1e-9 * model.diagonal);
-      if (!wires.empty()) q.grid.build(wires, 1e-6 * model.diagonal);
+    if (!q.plane) continue;
+    gp_Pnt tmp;
+    gp_Vec n;
+    q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
+    q.plane_normal = gp_Dir(n);
+    if (share) {
+      q.planar = share->faces[i - 1].planar;
+      continue;
     }
-  }
-  impl_->edges.resize(emap.Extent());
-  for (int i = 1; i <= emap.Extent(); ++i) {
-    EdgeQuery& q = impl_->edges[i - 1];
-    q.edge = TopoDS::Edge(emap(i));
-    if (BRep_Tool::Degenerated(q.edge)) continue;
-    q.curve = BRep_Tool::Curve(q.edge, q.first, q.last);
-    if (q.curve.IsNull()) continue;
-    q.projector = std::make_unique<GeomAPI_ProjectPointOnCurve>();
-    q.projector->Init(q.curve, q.first, q.last);
+    // The face's wires in (u, v), from the edge polylines, chained into closed loops.
+    std::vector<Piece> pieces;
+    const double on_tol = 1e-9;  // the classifier's tolerance
+    for (EdgeId e : model.faces[i - 1].edges) {
+      const auto& pl = model.edges[e.index()].polyline;
+      if (pl.size() < 2) continue;
+      std::vector<gp_Pnt2d> uv;
+      for (const auto& p : pl) {
+        double u, v;
+        ElSLib::Parameters(q.pln, pnt(p), u, v);
+        uv.emplace_back(u, v);
+      }
+      const double sag = edge_sag[e.index()];
+      const double band = sag > 0 ? 2 * sag + 1e-9 * model.diagonal : 0.0;
+      Piece piece;
+      for (size_t k = 0; k + 1 < uv.size(); ++k) piece.push_back({uv[k], uv[k + 1], band});
+      pieces.push_back(std::move(piece));
+    }
+    std::vector<Piece> wires = chain_pieces(pieces, 1e-9 * model.diagonal);
+    if (!wires.empty())
+      q.planar = std::make_shared<const PlanarFaceClassifier>(std::move(wires), on_tol, 1e-6 * model.diagonal);
   }
   for (int i = 1; i <= vmap.Extent(); ++i) impl_->vertices.push_back(TopoDS::Vertex(vmap(i)));
   impl_->boundary_distance.LoadS2(impl_->boundary);
   const double pad = 1e-9 * model.diagonal;
   for (const auto& f : model.faces) impl_->face_boxes.emplace_back(f.bbox.min().array() - pad, f.bbox.max().array() + pad);
-  for (const auto& e : model.edges) {
+  for (size_t i = 0; i < model.edges.size(); ++i) {
+    const auto& e = model.edges[i];
     Box3 b;
     for (const auto& p : e.polyline) b.extend(p);
     // The polyline's chords may cut inside a curved edge: pad by the deflection they allow.

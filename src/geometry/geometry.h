@@ -82,6 +82,8 @@ class ExactGeometry {
   bool is_inside(const Vec3& p) const;
 
  private:
+  /// With `share`, the immutable acceleration data is shared with that instance, not rebuilt.
+  ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryImpl* share);
   std::unique_ptr<ExactGeometryImpl> impl_;
   Solid solid_;
   const BoundaryModel* model_;
