@@ -37,107 +37,110 @@ gp_Pnt pnt(const Vec3& v) { return gp_Pnt(v.x(), v.y(), v.z()); }
 Vec3 vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 }  // namespace
 
-/// Uniform-grid acceleration of point-in-face tests in a planar face's (u, v): cells wholly
-/// inside or outside answer at once; cells the boundary crosses fall back to FClass2d.
-class PlanarFaceGrid {
- public:
-  enum State : char { Out = 0, In = 1, Border = 2 };
-  void build(const std::vector<std::vector<gp_Pnt2d>>& loops, double pad) {
-    if (loops.empty()) return;
-    u0_ = v0_ = 1e300;
-    double u1 = -1e300, v1 = -1e300;
-    for (const auto& l : loops)
-      for (const auto& p : l) u0_ = std::min(u0_, p.X()), v0_ = std::min(v0_, p.Y()), u1 = std::max(u1, p.X()), v1 = std::max(v1, p.Y());
-    u0_ -= pad, v0_ -= pad, u1 += pad, v1 += pad;
-    du_ = (u1 - u0_) / kN, dv_ = (v1 - v0_) / kN;
-    cells_.assign(kN * kN, Out);
-    // Border: cells touched by a boundary segment (sampled densely), and their neighbours.
-    for (const auto& l : loops)
-      for (size_t i = 0; i < l.size(); ++i) {
-        const gp_Pnt2d a = l[i], b = l[(i + 1) % l.size()];
-        const int steps = 2 + static_cast<int>(4 * std::max(std::abs(b.X() - a.X()) / du_, std::abs(b.Y() - a.Y()) / dv_));
-        for (int k = 0; k <= steps; ++k) {
-          const double t = static_cast<double>(k) / steps;
-          const int cu = cell(a.X() + t * (b.X() - a.X()), u0_, du_), cv = cell(a.Y() + t * (b.Y() - a.Y()), v0_, dv_);
-          for (int x = cu - 1; x <= cu + 1; ++x)
-            for (int y = cv - 1; y <= cv + 1; ++y)
-              if (x >= 0 && y >= 0 && x < kN && y < kN) cells_[x * kN + y] = Border;
-        }
-      }
-    for (int x = 0; x < kN; ++x)
-      for (int y = 0; y < kN; ++y) {
-        if (cells_[x * kN + y] == Border) continue;
-        const double u = u0_ + (x + 0.5) * du_, v = v0_ + (y + 0.5) * dv_;
-        bool inside = false;  // even-odd rule over all loops
-        for (const auto& l : loops)
-          for (size_t i = 0, j = l.size() - 1; i < l.size(); j = i++) {
-            const gp_Pnt2d &a = l[i], &b = l[j];
-            if ((a.Y() > v) != (b.Y() > v) && u < (b.X() - a.X()) * (v - a.Y()) / (b.Y() - a.Y()) + a.X()) inside = !inside;
-          }
-        cells_[x * kN + y] = inside ? In : Out;
-      }
-    built_ = true;
-  }
-  /// In, Out, or Border (ask the exact classifier).
-  State state(double u, double v) const {
-    if (!built_) return Border;
-    const int x = cell(u, u0_, du_), y = cell(v, v0_, dv_);
-    if (x < 0 || y < 0 || x >= kN || y >= kN) return Out;
-    return static_cast<State>(cells_[x * kN + y]);
-  }
-
- private:
-  static constexpr int kN = 96;
-  static int cell(double t, double t0, double dt) { return static_cast<int>(std::floor((t - t0) / dt)); }
-  double u0_ = 0, v0_ = 0, du_ = 1, dv_ = 1;
-  std::vector<char> cells_;
-  bool built_ = false;
-};
-
-/// Exact in/out for a planar face from its wires in (u, v): the grid answers most queries; near
-/// the border the even-odd rule over the wire polygons decides, which is exact where the nearest
-/// wire piece is a straight edge and where the point is farther from a curved edge's chords than
-/// their sag. Only points within that sag band are left to OpenCASCADE's classifier.
+/// Exact in/out for a planar face from its wires in (u, v). A uniform grid answers for cells the
+/// wires do not come near; elsewhere the even-odd rule over the wire chords of the point's grid
+/// row decides. That is exact next to straight edges, and next to curved ones farther from the
+/// chords than their sag; points within that band (`Unknown`) are left to OpenCASCADE.
 class PlanarFaceClassifier {
  public:
   enum State : char { Out = 0, In = 1, Unknown = 2 };
   struct Segment {
     gp_Pnt2d a, b;
-    double band;  ///< 0 on straight edges; twice the chord sag (plus tolerance) on curved ones
+    double band;    ///< within this distance OCCT decides: the edge tolerance, or the sag on arcs
+    bool straight;  ///< the chord is the edge itself
   };
-  PlanarFaceClassifier(std::vector<std::vector<Segment>> loops, double on_tol, double pad) : loops_(std::move(loops)), on_tol_(on_tol) {
-    std::vector<std::vector<gp_Pnt2d>> polys;
-    for (const auto& l : loops_) {
-      polys.emplace_back();
-      for (const auto& s : l) polys.back().push_back(s.a);
-    }
-    grid_.build(polys, pad);
+  /// nullptr when the wires' sag bands are too wide for the grid (then OCCT decides everything).
+  static std::shared_ptr<const PlanarFaceClassifier> make(const std::vector<std::vector<Segment>>& loops, double on_tol,
+                                                          double pad) {
+    auto c = std::make_shared<PlanarFaceClassifier>();
+    return c->build(loops, on_tol, pad) ? c : nullptr;
   }
+
   State classify(double u, double v) const {
-    switch (grid_.state(u, v)) {
-      case PlanarFaceGrid::In: return In;
-      case PlanarFaceGrid::Out: return Out;
-      default: break;
+    const int x = cell(u, u0_, du_), y = cell(v, v0_, dv_);
+    if (x < 0 || y < 0 || x >= kN || y >= kN) return Out;
+    const int c = x * kN + y;
+    if (state_[c] != Unknown) return static_cast<State>(state_[c]);
+    for (int k = near_begin_[c]; k < near_begin_[c + 1]; ++k) {
+      const Segment& s = segments_[near_[k]];
+      const double ex = s.b.X() - s.a.X(), ey = s.b.Y() - s.a.Y(), len2 = ex * ex + ey * ey;
+      const double t = len2 > 0 ? std::clamp(((u - s.a.X()) * ex + (v - s.a.Y()) * ey) / len2, 0.0, 1.0) : 0.0;
+      const double d = std::hypot(u - (s.a.X() + t * ex), v - (s.a.Y() + t * ey));
+      if (s.straight && d <= on_tol_) return In;  // on a straight edge: not outside, as OCCT says
+      if (d <= s.band) return Unknown;            // next to the border: OCCT decides
     }
-    bool inside = false;
-    for (const auto& l : loops_)
-      for (const auto& s : l) {
-        const double ax = s.a.X(), ay = s.a.Y(), bx = s.b.X(), by = s.b.Y();
-        if ((ay > v) != (by > v) && u < (bx - ax) * (v - ay) / (by - ay) + ax) inside = !inside;
-        const double ex = bx - ax, ey = by - ay, len2 = ex * ex + ey * ey;
-        const double t = len2 > 0 ? std::clamp(((u - ax) * ex + (v - ay) * ey) / len2, 0.0, 1.0) : 0.0;
-        const double dx = u - (ax + t * ex), dy = v - (ay + t * ey);
-        const double d = std::sqrt(dx * dx + dy * dy);
-        if (d <= on_tol_) return In;          // on the border: not outside, as the classifier says
-        if (d <= s.band) return Unknown;      // between a curved edge and its chords
-      }
-    return inside ? In : Out;
+    return even_odd(u, v, y) ? In : Out;
   }
 
  private:
-  std::vector<std::vector<Segment>> loops_;
-  double on_tol_;
-  PlanarFaceGrid grid_;
+  static constexpr int kN = 96;
+  static int cell(double t, double t0, double dt) { return static_cast<int>(std::floor((t - t0) / dt)); }
+
+  /// Even-odd rule with a ray towards +u, over the chords whose v-range overlaps row y.
+  bool even_odd(double u, double v, int y) const {
+    bool inside = false;
+    for (int k = row_begin_[y]; k < row_begin_[y + 1]; ++k) {
+      const Segment& s = segments_[row_[k]];
+      const double ax = s.a.X(), ay = s.a.Y(), bx = s.b.X(), by = s.b.Y();
+      if ((ay > v) != (by > v) && u < (bx - ax) * (v - ay) / (by - ay) + ax) inside = !inside;
+    }
+    return inside;
+  }
+
+  bool build(const std::vector<std::vector<Segment>>& loops, double on_tol, double pad) {
+    on_tol_ = on_tol;
+    for (const auto& l : loops) segments_.insert(segments_.end(), l.begin(), l.end());
+    if (segments_.empty()) return false;
+    u0_ = v0_ = 1e300;
+    double u1 = -1e300, v1 = -1e300, band = on_tol;
+    for (const auto& s : segments_) {
+      for (const gp_Pnt2d& p : {s.a, s.b})
+        u0_ = std::min(u0_, p.X()), v0_ = std::min(v0_, p.Y()), u1 = std::max(u1, p.X()), v1 = std::max(v1, p.Y());
+      band = std::max(band, s.band);
+    }
+    pad += band;  // arcs bulge past their chords by up to their sag
+    u0_ -= pad, v0_ -= pad, u1 += pad, v1 += pad;
+    du_ = (u1 - u0_) / kN, dv_ = (v1 - v0_) / kN;
+    // Cells within `reach` cells of a chord hold it in their near list; the rest see no wire.
+    const int reach = 1 + static_cast<int>(std::ceil(band / std::min(du_, dv_)));
+    if (reach > 4) return false;
+    std::vector<std::vector<int>> near(kN * kN), rows(kN);
+    for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
+      const Segment& s = segments_[i];
+      const int ya = std::clamp(cell(std::min(s.a.Y(), s.b.Y()), v0_, dv_), 0, kN - 1);
+      const int yb = std::clamp(cell(std::max(s.a.Y(), s.b.Y()), v0_, dv_), 0, kN - 1);
+      for (int y = ya; y <= yb; ++y) rows[y].push_back(i);
+      const double ex = s.b.X() - s.a.X(), ey = s.b.Y() - s.a.Y();
+      const int steps = 2 + static_cast<int>(4 * std::max(std::abs(ex) / du_, std::abs(ey) / dv_));
+      for (int k = 0; k <= steps; ++k) {
+        const double t = static_cast<double>(k) / steps;
+        const int cu = cell(s.a.X() + t * ex, u0_, du_), cv = cell(s.a.Y() + t * ey, v0_, dv_);
+        for (int x = cu - reach; x <= cu + reach; ++x)
+          for (int y = cv - reach; y <= cv + reach; ++y)
+            if (x >= 0 && y >= 0 && x < kN && y < kN && (near[x * kN + y].empty() || near[x * kN + y].back() != i))
+              near[x * kN + y].push_back(i);
+      }
+    }
+    row_begin_.assign(1, 0);
+    for (const auto& r : rows) row_.insert(row_.end(), r.begin(), r.end()), row_begin_.push_back(static_cast<int>(row_.size()));
+    near_begin_.assign(1, 0);
+    state_.assign(kN * kN, Unknown);
+    for (int c = 0; c < kN * kN; ++c) {
+      near_.insert(near_.end(), near[c].begin(), near[c].end());
+      near_begin_.push_back(static_cast<int>(near_.size()));
+      if (near[c].empty()) {
+        const int x = c / kN, y = c % kN;
+        state_[c] = even_odd(u0_ + (x + 0.5) * du_, v0_ + (y + 0.5) * dv_, y) ? In : Out;
+      }
+    }
+    return true;
+  }
+
+  std::vector<Segment> segments_;
+  std::vector<int> row_, row_begin_;    ///< chords per grid row (v band), CSR
+  std::vector<int> near_, near_begin_;  ///< chords near each cell, CSR
+  std::vector<char> state_;             ///< In / Out for cells no chord comes near, else Unknown
+  double u0_ = 0, v0_ = 0, du_ = 1, dv_ = 1, on_tol_ = 0;
 };
 
 struct FaceQuery {
@@ -190,7 +193,7 @@ using Piece = std::vector<PlanarFaceClassifier::Segment>;
 
 Piece reversed(const Piece& p) {
   Piece r;
-  for (auto it = p.rbegin(); it != p.rend(); ++it) r.push_back({it->b, it->a, it->band});
+  for (auto it = p.rbegin(); it != p.rend(); ++it) r.push_back({it->b, it->a, it->band, it->straight});
   return r;
 }
 
@@ -207,17 +210,18 @@ std::vector<Piece> chain_pieces(const std::vector<Piece>& pieces, double tol) {
       bool found = false;
       for (size_t k = 0; k < pieces.size() && !found; ++k) {
         if (used[k]) continue;
-        if (pieces[k].front().a.Distance(loop.back().b) <= tol) {
-          loop.insert(loop.end(), pieces[k].begin(), pieces[k].end());
-          used[k] = found = true;
-        } else if (pieces[k].back().b.Distance(loop.back().b) <= tol) {
-          const Piece r = reversed(pieces[k]);
-          loop.insert(loop.end(), r.begin(), r.end());
-          used[k] = found = true;
-        }
+        Piece next;
+        if (pieces[k].front().a.Distance(loop.back().b) <= tol) next = pieces[k];
+        else if (pieces[k].back().b.Distance(loop.back().b) <= tol) next = reversed(pieces[k]);
+        else continue;
+        // Both pieces must use the very same joint, or the even-odd rule miscounts rays through it.
+        next.front().a = loop.back().b;
+        loop.insert(loop.end(), next.begin(), next.end());
+        used[k] = found = true;
       }
       if (!found) return {};
     }
+    loop.back().b = loop.front().a;
     if (loop.size() >= 3) loops.push_back(std::move(loop));
   }
   return loops;
@@ -225,13 +229,15 @@ std::vector<Piece> chain_pieces(const std::vector<Piece>& pieces, double tol) {
 }  // namespace
 
 std::unique_ptr<ExactGeometry> ExactGeometry::clone() const {
-  return std::unique_ptr<ExactGeometry>(new ExactGeometry(solid_, *model_, impl_.get()));
+  return std::unique_ptr<ExactGeometry>(new ExactGeometry(solid_, *model_, options_, impl_.get()));
 }
 
-ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model) : ExactGeometry(solid, model, nullptr) {}
+ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryOptions& options)
+    : ExactGeometry(solid, model, options, nullptr) {}
 
-ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryImpl* share)
-    : impl_(std::make_unique<ExactGeometryImpl>()), solid_(solid), model_(&model) {
+ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryOptions& options,
+                             const ExactGeometryImpl* share)
+    : impl_(std::make_unique<ExactGeometryImpl>()), solid_(solid), model_(&model), options_(options) {
   const TopoDS_Shape& shape = solid.impl().shape;
   impl_->solid = shape;
   TopTools_IndexedMapOfShape fmap, emap, vmap;
@@ -242,9 +248,11 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
     throw StageError("geometry", "boundary model does not match the solid");
   impl_->edges.resize(emap.Extent());
   std::vector<double> edge_sag(emap.Extent(), 0.0);  ///< largest chord sag of the polyline; 0 for lines
+  std::vector<double> edge_tol(emap.Extent(), 0.0);  ///< OCCT's tolerance of the edge
   for (int i = 1; i <= emap.Extent(); ++i) {
     EdgeQuery& q = impl_->edges[i - 1];
     q.edge = TopoDS::Edge(emap(i));
+    edge_tol[i - 1] = BRep_Tool::Tolerance(q.edge);
     if (BRep_Tool::Degenerated(q.edge)) continue;
     q.curve = BRep_Tool::Curve(q.edge, q.first, q.last);
     if (q.curve.IsNull()) continue;
@@ -289,6 +297,7 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
       q.planar = share->faces[i - 1].planar;
       continue;
     }
+    if (!options.planar_classifier) continue;
     // The face's wires in (u, v), from the edge polylines, chained into closed loops.
     std::vector<Piece> pieces;
     const double on_tol = 1e-9;  // the classifier's tolerance
@@ -302,14 +311,16 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
         uv.emplace_back(u, v);
       }
       const double sag = edge_sag[e.index()];
-      const double band = sag > 0 ? 2 * sag + 1e-9 * model.diagonal : 0.0;
+      // Within this band of a chord OCCT decides: on arcs, twice their sag; on every edge, twice
+      // its tolerance, as imported edges and the face's pcurves may differ that much.
+      const bool straight = sag == 0;
+      const double band = std::max(2 * sag, 2 * edge_tol[e.index()] + 1e-12 * model.diagonal);
       Piece piece;
-      for (size_t k = 0; k + 1 < uv.size(); ++k) piece.push_back({uv[k], uv[k + 1], band});
+      for (size_t k = 0; k + 1 < uv.size(); ++k) piece.push_back({uv[k], uv[k + 1], band, straight});
       pieces.push_back(std::move(piece));
     }
     std::vector<Piece> wires = chain_pieces(pieces, 1e-9 * model.diagonal);
-    if (!wires.empty())
-      q.planar = std::make_shared<const PlanarFaceClassifier>(std::move(wires), on_tol, 1e-6 * model.diagonal);
+    if (!wires.empty()) q.planar = PlanarFaceClassifier::make(wires, on_tol, 1e-6 * model.diagonal);
   }
   for (int i = 1; i <= vmap.Extent(); ++i) impl_->vertices.push_back(TopoDS::Vertex(vmap(i)));
   impl_->boundary_distance.LoadS2(impl_->boundary);

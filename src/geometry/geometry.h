@@ -50,12 +50,18 @@ struct Foot {
 
 struct ExactGeometryImpl;
 
+struct ExactGeometryOptions {
+  /// Decide in/out on planar faces from their wire polygons (OpenCASCADE's classifier only next
+  /// to the border). Off: OpenCASCADE decides every query (slow; the reference in tests).
+  bool planar_classifier = true;
+};
+
 /// \brief Exact closest-point queries on the CAD geometry of a solid.
 /// Not thread-safe (OpenCASCADE's projectors keep state): one instance per thread (clone()).
 /// Keeps a pointer to `model`, which must outlive it and stay where it is.
 class ExactGeometry {
  public:
-  ExactGeometry(const Solid& solid, const BoundaryModel& model);
+  ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryOptions& options = {});
   ~ExactGeometry();
   ExactGeometry(const ExactGeometry&) = delete;
   ExactGeometry& operator=(const ExactGeometry&) = delete;
@@ -83,10 +89,12 @@ class ExactGeometry {
 
  private:
   /// With `share`, the immutable acceleration data is shared with that instance, not rebuilt.
-  ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryImpl* share);
+  ExactGeometry(const Solid& solid, const BoundaryModel& model, const ExactGeometryOptions& options,
+                const ExactGeometryImpl* share);
   std::unique_ptr<ExactGeometryImpl> impl_;
   Solid solid_;
   const BoundaryModel* model_;
+  ExactGeometryOptions options_;
 };
 
 }  // namespace mhx::geometry
