@@ -11,7 +11,11 @@
 #include <ElSLib.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
-#include <GeomAdaptor_Curve.hxx>
+#include <BRepTools_WireExplorer.hxx>
+#include <Geom2dAdaptor_Curve.hxx>
+#include <Geom2d_Curve.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS_Wire.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Plane.hxx>
 #include <Geom_Surface.hxx>
@@ -24,6 +28,7 @@
 #include <TopoDS_Face.hxx>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <memory>
 
@@ -41,7 +46,7 @@ Vec3 vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 /// wires do not come near; elsewhere the even-odd rule over the wire chords of the point's grid
 /// row decides. That is exact next to straight edges, and next to curved ones farther from the
 /// chords than their sag; points within that band (`Unknown`) are left to OpenCASCADE.
-class PlanarFaceClassifier {
+class FaceClassifier {
  public:
   enum State : char { Out = 0, In = 1, Unknown = 2 };
   struct Segment {
@@ -50,13 +55,16 @@ class PlanarFaceClassifier {
     bool straight;  ///< the chord is the edge itself
   };
   /// nullptr when the wires' sag bands are too wide for the grid (then OCCT decides everything).
-  static std::shared_ptr<const PlanarFaceClassifier> make(const std::vector<std::vector<Segment>>& loops, double on_tol,
-                                                          double pad) {
-    auto c = std::make_shared<PlanarFaceClassifier>();
+  static std::shared_ptr<const FaceClassifier> make(const std::vector<std::vector<Segment>>& loops, double on_tol,
+                                                          double pad, double u_period, double v_period) {
+    auto c = std::make_shared<FaceClassifier>();
+    c->u_period_ = u_period, c->v_period_ = v_period;
     return c->build(loops, on_tol, pad) ? c : nullptr;
   }
 
   State classify(double u, double v) const {
+    wrap(u, range_[0], range_[1], u_period_);
+    wrap(v, range_[2], range_[3], v_period_);
     const int x = cell(u, u0_, du_), y = cell(v, v0_, dv_);
     if (x < 0 || y < 0 || x >= kN || y >= kN) return Out;
     const int c = x * kN + y;
@@ -75,6 +83,12 @@ class PlanarFaceClassifier {
  private:
   static constexpr int kN = 96;
   static int cell(double t, double t0, double dt) { return static_cast<int>(std::floor((t - t0) / dt)); }
+  /// Brings a periodic parameter outside the wires' range [t0, t1] in by whole periods.
+  static void wrap(double& t, double t0, double t1, double period) {
+    if (period <= 0 || (t >= t0 && t <= t1)) return;
+    const double s = t < t0 ? t + period * std::ceil((t0 - t) / period) : t - period * std::ceil((t - t1) / period);
+    if (s >= t0 && s <= t1) t = s;
+  }
 
   /// Even-odd rule with a ray towards +u, over the chords whose v-range overlaps row y.
   bool even_odd(double u, double v, int y) const {
@@ -98,6 +112,7 @@ class PlanarFaceClassifier {
         u0_ = std::min(u0_, p.X()), v0_ = std::min(v0_, p.Y()), u1 = std::max(u1, p.X()), v1 = std::max(v1, p.Y());
       band = std::max(band, s.band);
     }
+    range_ = {u0_, u1, v0_, v1};
     pad += band;  // arcs bulge past their chords by up to their sag
     u0_ -= pad, v0_ -= pad, u1 += pad, v1 += pad;
     du_ = (u1 - u0_) / kN, dv_ = (v1 - v0_) / kN;
@@ -141,6 +156,8 @@ class PlanarFaceClassifier {
   std::vector<int> near_, near_begin_;  ///< chords near each cell, CSR
   std::vector<char> state_;             ///< In / Out for cells no chord comes near, else Unknown
   double u0_ = 0, v0_ = 0, du_ = 1, dv_ = 1, on_tol_ = 0;
+  double u_period_ = 0, v_period_ = 0;  ///< of periodic surfaces; 0 otherwise
+  std::array<double, 4> range_{};       ///< the wires' u and v ranges
 };
 
 struct FaceQuery {
@@ -152,12 +169,12 @@ struct FaceQuery {
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
   std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
   gp_Dir plane_normal;                      ///< outward normal, planes only
-  std::shared_ptr<const PlanarFaceClassifier> planar;  ///< fast in/out for planes (shared by clones)
+  std::shared_ptr<const FaceClassifier> fast;  ///< fast in/out (shared by clones); null: OCCT only
   bool outside(double u, double v) const {
-    if (planar) {
-      switch (planar->classify(u, v)) {
-        case PlanarFaceClassifier::In: return false;
-        case PlanarFaceClassifier::Out: return true;
+    if (fast) {
+      switch (fast->classify(u, v)) {
+        case FaceClassifier::In: return false;
+        case FaceClassifier::Out: return true;
         default: break;
       }
     }
@@ -189,42 +206,63 @@ double box_distance(const Box3& b, const Vec3& p) { return (p - p.cwiseMax(b.min
 }  // namespace
 
 namespace {
-using Piece = std::vector<PlanarFaceClassifier::Segment>;
+using Piece = std::vector<FaceClassifier::Segment>;
 
-Piece reversed(const Piece& p) {
-  Piece r;
-  for (auto it = p.rbegin(); it != p.rend(); ++it) r.push_back({it->b, it->a, it->band, it->straight});
-  return r;
-}
 
-/// Chains open 2D pieces (one per edge) into closed loops by matching end points; empty if they
-/// don't all close up.
-std::vector<Piece> chain_pieces(const std::vector<Piece>& pieces, double tol) {
+/// The face's wires in its (u, v) domain, sampled from the edges' pcurves in wire order, as a
+/// FaceClassifier; null if a wire does not close up in (u, v).
+std::shared_ptr<const FaceClassifier> make_face_classifier(const TopoDS_Face& face, const Handle(Geom_Surface)& surface,
+                                                            const TopTools_IndexedMapOfShape& emap,
+                                                            const std::vector<double>& edge_tol,
+                                                            const BoundaryModel& model) {
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  // Length per unit of (u, v) at the middle of the face, to turn 3D tolerances into (u, v).
+  gp_Pnt mid;
+  gp_Vec su, sv;
+  surface->D1(0.5 * (u0 + u1), 0.5 * (v0 + v1), mid, su, sv);
+  const double metric = std::min(su.Magnitude(), sv.Magnitude());
+  if (!(metric > 0)) return nullptr;
+  const double extent = std::max(u1 - u0, v1 - v0), joint_tol = 1e-7 * extent;
   std::vector<Piece> loops;
-  std::vector<char> used(pieces.size(), 0);
-  for (size_t s = 0; s < pieces.size(); ++s) {
-    if (used[s]) continue;
-    used[s] = 1;
-    Piece loop = pieces[s];
-    while (loop.front().a.Distance(loop.back().b) > tol) {
-      bool found = false;
-      for (size_t k = 0; k < pieces.size() && !found; ++k) {
-        if (used[k]) continue;
-        Piece next;
-        if (pieces[k].front().a.Distance(loop.back().b) <= tol) next = pieces[k];
-        else if (pieces[k].back().b.Distance(loop.back().b) <= tol) next = reversed(pieces[k]);
-        else continue;
-        // Both pieces must use the very same joint, or the even-odd rule miscounts rays through it.
-        next.front().a = loop.back().b;
-        loop.insert(loop.end(), next.begin(), next.end());
-        used[k] = found = true;
+  for (TopExp_Explorer wx(face, TopAbs_WIRE); wx.More(); wx.Next()) {
+    Piece loop;
+    for (BRepTools_WireExplorer ex(TopoDS::Wire(wx.Current()), face); ex.More(); ex.Next()) {
+      const TopoDS_Edge& edge = ex.Current();
+      double f, l;
+      const Handle(Geom2d_Curve) pc = BRep_Tool::CurveOnSurface(edge, face, f, l);
+      if (pc.IsNull()) return nullptr;
+      const int id = emap.FindIndex(edge) - 1;
+      if (id < 0) return nullptr;
+      const bool line = Geom2dAdaptor_Curve(pc).GetType() == GeomAbs_Line;
+      const int n = line ? 1 : std::max<int>(8, static_cast<int>(model.edges[id].polyline.size()) - 1);
+      const double tol_uv = 2 * edge_tol[id] / metric + 1e-12 * extent;
+      const bool reversed_edge = edge.Orientation() == TopAbs_REVERSED;
+      auto at = [&](int k) { return pc->Value(reversed_edge ? l + (f - l) * k / n : f + (l - f) * k / n); };
+      for (int k = 0; k < n; ++k) {
+        const gp_Pnt2d a = at(k), b = at(k + 1);
+        double sag = 0;
+        if (!line) {
+          const double tm = reversed_edge ? l + (f - l) * (k + 0.5) / n : f + (l - f) * (k + 0.5) / n;
+          sag = pc->Value(tm).Distance(gp_Pnt2d(0.5 * (a.X() + b.X()), 0.5 * (a.Y() + b.Y())));
+        }
+        FaceClassifier::Segment seg{a, b, std::max(2 * sag, tol_uv), line};
+        if (!loop.empty()) {
+          // Both pieces must use the very same joint, or the even-odd rule miscounts rays through it.
+          if (loop.back().b.Distance(seg.a) > joint_tol) return nullptr;
+          seg.a = loop.back().b;
+        }
+        loop.push_back(seg);
       }
-      if (!found) return {};
     }
+    if (loop.size() < 2 || loop.back().b.Distance(loop.front().a) > joint_tol) return nullptr;
     loop.back().b = loop.front().a;
-    if (loop.size() >= 3) loops.push_back(std::move(loop));
+    loops.push_back(std::move(loop));
   }
-  return loops;
+  if (loops.empty()) return nullptr;
+  const double on_tol = 1e-9;  // OCCT's classifier's tolerance
+  return FaceClassifier::make(loops, on_tol, 1e-6 * extent, surface->IsUPeriodic() ? surface->UPeriod() : 0.0,
+                              surface->IsVPeriodic() ? surface->VPeriod() : 0.0);
 }
 }  // namespace
 
@@ -247,7 +285,6 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
   if (fmap.Extent() != static_cast<int>(model.faces.size()) || emap.Extent() != static_cast<int>(model.edges.size()))
     throw StageError("geometry", "boundary model does not match the solid");
   impl_->edges.resize(emap.Extent());
-  std::vector<double> edge_sag(emap.Extent(), 0.0);  ///< largest chord sag of the polyline; 0 for lines
   std::vector<double> edge_tol(emap.Extent(), 0.0);  ///< OCCT's tolerance of the edge
   for (int i = 1; i <= emap.Extent(); ++i) {
     EdgeQuery& q = impl_->edges[i - 1];
@@ -258,14 +295,6 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
     if (q.curve.IsNull()) continue;
     q.projector = std::make_unique<GeomAPI_ProjectPointOnCurve>();
     q.projector->Init(q.curve, q.first, q.last);
-    if (share || GeomAdaptor_Curve(q.curve).GetType() == GeomAbs_Line) continue;
-    const auto& pl = model.edges[i - 1].polyline;
-    for (size_t k = 0; k + 1 < pl.size(); ++k) {
-      const Vec3 mid = 0.5 * (pl[k] + pl[k + 1]);
-      q.projector->Perform(pnt(mid));
-      edge_sag[i - 1] = std::max(edge_sag[i - 1], q.projector->NbPoints() > 0 ? q.projector->LowerDistance()
-                                                                              : (pl[k + 1] - pl[k]).norm());
-    }
   }
   BRep_Builder builder;
   builder.MakeCompound(impl_->boundary);
@@ -288,39 +317,14 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
     }
     q.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(q.face, 1e-9);
     q.normals = std::make_unique<BRepGProp_Face>(q.face);
-    if (!q.plane) continue;
-    gp_Pnt tmp;
-    gp_Vec n;
-    q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
-    q.plane_normal = gp_Dir(n);
-    if (share) {
-      q.planar = share->faces[i - 1].planar;
-      continue;
+    if (q.plane) {
+      gp_Pnt tmp;
+      gp_Vec n;
+      q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
+      q.plane_normal = gp_Dir(n);
     }
-    if (!options.planar_classifier) continue;
-    // The face's wires in (u, v), from the edge polylines, chained into closed loops.
-    std::vector<Piece> pieces;
-    const double on_tol = 1e-9;  // the classifier's tolerance
-    for (EdgeId e : model.faces[i - 1].edges) {
-      const auto& pl = model.edges[e.index()].polyline;
-      if (pl.size() < 2) continue;
-      std::vector<gp_Pnt2d> uv;
-      for (const auto& p : pl) {
-        double u, v;
-        ElSLib::Parameters(q.pln, pnt(p), u, v);
-        uv.emplace_back(u, v);
-      }
-      const double sag = edge_sag[e.index()];
-      // Within this band of a chord OCCT decides: on arcs, twice their sag; on every edge, twice
-      // its tolerance, as imported edges and the face's pcurves may differ that much.
-      const bool straight = sag == 0;
-      const double band = std::max(2 * sag, 2 * edge_tol[e.index()] + 1e-12 * model.diagonal);
-      Piece piece;
-      for (size_t k = 0; k + 1 < uv.size(); ++k) piece.push_back({uv[k], uv[k + 1], band, straight});
-      pieces.push_back(std::move(piece));
-    }
-    std::vector<Piece> wires = chain_pieces(pieces, 1e-9 * model.diagonal);
-    if (!wires.empty()) q.planar = PlanarFaceClassifier::make(wires, on_tol, 1e-6 * model.diagonal);
+    if (share) q.fast = share->faces[i - 1].fast;
+    else if (options.polygon_classifier) q.fast = make_face_classifier(q.face, q.surface, emap, edge_tol, model);
   }
   for (int i = 1; i <= vmap.Extent(); ++i) impl_->vertices.push_back(TopoDS::Vertex(vmap(i)));
   impl_->boundary_distance.LoadS2(impl_->boundary);

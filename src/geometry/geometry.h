@@ -51,9 +51,10 @@ struct Foot {
 struct ExactGeometryImpl;
 
 struct ExactGeometryOptions {
-  /// Decide in/out on planar faces from their wire polygons (OpenCASCADE's classifier only next
-  /// to the border). Off: OpenCASCADE decides every query (slow; the reference in tests).
-  bool planar_classifier = true;
+  /// Decide whether a face's (u, v) is inside it from its wires' pcurve polygons (OpenCASCADE's
+  /// classifier only next to the border). Off: OpenCASCADE decides every query (slow; the
+  /// reference in tests).
+  bool polygon_classifier = true;
 };
 
 /// \brief Exact closest-point queries on the CAD geometry of a solid.

@@ -157,31 +157,31 @@ TEST(Geometry, ExactProjectionOnABox) {
   ASSERT_TRUE(top.has_value());
 }
 
-// The planar-face classifier (wire polygons plus a grid) must agree with OpenCASCADE's on every
-// query, above all next to the border: points near boundary-mesh nodes (which lie on the
-// face's edges, arcs included), at offsets from 1e-10 to 1e-2 of the diagonal, on the plane.
-TEST(Geometry, PlanarClassifierAgreesWithOpenCascade) {
+// The polygon classifier (pcurve polygons plus a grid) must agree with OpenCASCADE's on every
+// query, above all next to the border: points near boundary-mesh nodes (many lie on the face's
+// edges, arcs included), at offsets from 1e-10 to 1e-2 of the diagonal along the face.
+TEST(Geometry, PolygonClassifierAgreesWithOpenCascade) {
   std::vector<std::string> inputs = {"builtin:plate_holes", "builtin:block_hole", "builtin:l_bracket",
                                      "builtin:plate_boss"};
   for (const auto& m : test::hexme_generic()) inputs.push_back(test::model_path("hexme/" + m));
+  for (const auto& m : test::hexme_degenerate()) inputs.push_back(test::model_path("hexme/" + m));
   for (const auto& input : inputs) {
     SCOPED_TRACE(input);
     const Solid s = load_solid(input);
     const BoundaryModel m = build_boundary_model(s);
-    ExactGeometry fast(s, m), reference(s, m, ExactGeometryOptions{.planar_classifier = false});
+    ExactGeometry fast(s, m), reference(s, m, ExactGeometryOptions{.polygon_classifier = false});
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(-1, 1);
     int compared = 0;
     for (size_t t = 0; t < m.mesh.triangles.size(); ++t) {
       const FaceId f = m.mesh.triangle_face[t];
-      const BoundaryFace& face = m.faces[f.index()];
-      if (face.type != SurfaceType::Plane) continue;
       for (int corner = 0; corner < 3; ++corner) {
         const Vec3 node = m.mesh.points[m.mesh.triangles[t][corner]];
         for (double scale : {1e-10, 1e-7, 1e-4, 1e-2}) {
           Vec3 d(unit(rng), unit(rng), unit(rng));
-          d -= d.dot(face.plane_normal) * face.plane_normal;  // stay on the plane...
-          const Vec3 p = node + scale * m.diagonal * d - 1e-3 * m.diagonal * face.plane_normal;  // ...a little inside
+          const Vec3 n = fast.face_normal(f, node);
+          d -= d.dot(n) * n;  // along the face...
+          const Vec3 p = node + scale * m.diagonal * d - 1e-3 * m.diagonal * n;  // ...a little inside
           const auto a = fast.project_to_face(f, p), b = reference.project_to_face(f, p);
           ASSERT_EQ(a.has_value(), b.has_value()) << "face " << f.index() << " at " << p.transpose();
           if (a) {
