@@ -42,17 +42,25 @@ gp_Pnt pnt(const Vec3& v) { return gp_Pnt(v.x(), v.y(), v.z()); }
 Vec3 vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 }  // namespace
 
-/// Exact in/out for a planar face from its wires in (u, v). A uniform grid answers for cells the
-/// wires do not come near; elsewhere the even-odd rule over the wire chords of the point's grid
-/// row decides. That is exact next to straight edges, and next to curved ones farther from the
-/// chords than their sag; points within that band (`Unknown`) are left to OpenCASCADE.
+/// In/out for a face's (u, v) from its wires' pcurves. A uniform grid answers for cells the wires
+/// do not come near; elsewhere the even-odd rule over the chords of the point's grid row decides,
+/// corrected by the lens between each circular arc and its chord, so it is exact next to lines
+/// and circles. Points within an edge's tolerance of it are on it (not outside). Next to other
+/// curves, within twice their chords' sag, OpenCASCADE decides (`Unknown`).
 class FaceClassifier {
  public:
   enum State : char { Out = 0, In = 1, Unknown = 2 };
+  enum class Kind : char { Line, Arc, Curve };
+  /// A chord of a wire: the edge itself (Line), a chord of a circular arc (Arc: decided exactly
+  /// with the circle), or a chord of another curve (Curve: OCCT decides within `band`).
   struct Segment {
     gp_Pnt2d a, b;
-    double band;    ///< within this distance OCCT decides: the edge tolerance, or the sag on arcs
-    bool straight;  ///< the chord is the edge itself
+    Kind kind = Kind::Line;
+    double tol = 0;            ///< the edge's tolerance in (u, v): points that near are on it
+    double band = 0;           ///< Curve: twice the chord's sag; Arc: the sag
+    gp_Pnt2d centre;           ///< Arc: the circle
+    double radius = 0;
+    bool bulge_left = false;   ///< Arc: the arc lies left of a -> b
   };
   /// nullptr when the wires' sag bands are too wide for the grid (then OCCT decides everything).
   static std::shared_ptr<const FaceClassifier> make(const std::vector<std::vector<Segment>>& loops, double on_tol,
@@ -69,15 +77,35 @@ class FaceClassifier {
     if (x < 0 || y < 0 || x >= kN || y >= kN) return Out;
     const int c = x * kN + y;
     if (state_[c] != Unknown) return static_cast<State>(state_[c]);
+    // inside = (inside the chord polygon) xor (inside the lens between an arc and its chord).
+    bool lens = false;
     for (int k = near_begin_[c]; k < near_begin_[c + 1]; ++k) {
       const Segment& s = segments_[near_[k]];
       const double ex = s.b.X() - s.a.X(), ey = s.b.Y() - s.a.Y(), len2 = ex * ex + ey * ey;
       const double t = len2 > 0 ? std::clamp(((u - s.a.X()) * ex + (v - s.a.Y()) * ey) / len2, 0.0, 1.0) : 0.0;
       const double d = std::hypot(u - (s.a.X() + t * ex), v - (s.a.Y() + t * ey));
-      if (s.straight && d <= on_tol_) return In;  // on a straight edge: not outside, as OCCT says
-      if (d <= s.band) return Unknown;            // next to the border: OCCT decides
+      switch (s.kind) {
+        case Kind::Line:
+          if (d <= s.tol) return In;  // on the border, within the edge's tolerance: not outside
+          break;
+        case Kind::Arc: {
+          if (d > s.band + s.tol) break;
+          const double pu = u - s.centre.X(), pv = v - s.centre.Y(), rho = std::hypot(pu, pv);
+          const double au = s.a.X() - s.centre.X(), av = s.a.Y() - s.centre.Y();
+          const double bu = s.b.X() - s.centre.X(), bv = s.b.Y() - s.centre.Y();
+          const double turn = au * bv - av * bu;  // the chord's arc turns this way about the centre
+          const bool within = (au * pv - av * pu) * turn >= 0 && (pu * bv - pv * bu) * turn >= 0;
+          if (within && std::abs(rho - s.radius) <= s.tol) return In;  // on the arc, within tolerance
+          const bool left = ex * (v - s.a.Y()) - ey * (u - s.a.X()) > 0;
+          if (rho < s.radius && left == s.bulge_left && within) lens = !lens;
+          break;
+        }
+        case Kind::Curve:
+          if (d <= 2 * s.tol + s.band) return Unknown;  // next to the border: OCCT decides
+          break;
+      }
     }
-    return even_odd(u, v, y) ? In : Out;
+    return (even_odd(u, v, y) != lens) ? In : Out;
   }
 
  private:
@@ -110,7 +138,7 @@ class FaceClassifier {
     for (const auto& s : segments_) {
       for (const gp_Pnt2d& p : {s.a, s.b})
         u0_ = std::min(u0_, p.X()), v0_ = std::min(v0_, p.Y()), u1 = std::max(u1, p.X()), v1 = std::max(v1, p.Y());
-      band = std::max(band, s.band);
+      band = std::max(band, s.band + 2 * s.tol);
     }
     range_ = {u0_, u1, v0_, v1};
     pad += band;  // arcs bulge past their chords by up to their sag
@@ -234,19 +262,31 @@ std::shared_ptr<const FaceClassifier> make_face_classifier(const TopoDS_Face& fa
       if (pc.IsNull()) return nullptr;
       const int id = emap.FindIndex(edge) - 1;
       if (id < 0) return nullptr;
-      const bool line = Geom2dAdaptor_Curve(pc).GetType() == GeomAbs_Line;
-      const int n = line ? 1 : std::max<int>(8, static_cast<int>(model.edges[id].polyline.size()) - 1);
-      const double tol_uv = 2 * edge_tol[id] / metric + 1e-12 * extent;
+      const Geom2dAdaptor_Curve adaptor(pc);
+      const GeomAbs_CurveType type = adaptor.GetType();
+      const int n = type == GeomAbs_Line ? 1 : std::max<int>(8, static_cast<int>(model.edges[id].polyline.size()) - 1);
       const bool reversed_edge = edge.Orientation() == TopAbs_REVERSED;
-      auto at = [&](int k) { return pc->Value(reversed_edge ? l + (f - l) * k / n : f + (l - f) * k / n); };
+      auto param = [&](double k) { return reversed_edge ? l + (f - l) * k / n : f + (l - f) * k / n; };
       for (int k = 0; k < n; ++k) {
-        const gp_Pnt2d a = at(k), b = at(k + 1);
-        double sag = 0;
-        if (!line) {
-          const double tm = reversed_edge ? l + (f - l) * (k + 0.5) / n : f + (l - f) * (k + 0.5) / n;
-          sag = pc->Value(tm).Distance(gp_Pnt2d(0.5 * (a.X() + b.X()), 0.5 * (a.Y() + b.Y())));
+        FaceClassifier::Segment seg;
+        seg.a = pc->Value(param(k)), seg.b = pc->Value(param(k + 1));
+        seg.tol = std::max(2e-9, edge_tol[id] / metric);
+        if (type != GeomAbs_Line) {
+          const gp_Pnt2d m = pc->Value(param(k + 0.5));
+          const double sag = m.Distance(gp_Pnt2d(0.5 * (seg.a.X() + seg.b.X()), 0.5 * (seg.a.Y() + seg.b.Y())));
+          if (type == GeomAbs_Circle) {
+            const gp_Circ2d circ = adaptor.Circle();
+            seg.kind = FaceClassifier::Kind::Arc;
+            seg.band = 1.5 * sag;  // the lens lies within the sag of the chord
+            seg.centre = circ.Location();
+            seg.radius = circ.Radius();
+            const double ex = seg.b.X() - seg.a.X(), ey = seg.b.Y() - seg.a.Y();
+            seg.bulge_left = ex * (m.Y() - seg.a.Y()) - ey * (m.X() - seg.a.X()) > 0;
+          } else {
+            seg.kind = FaceClassifier::Kind::Curve;
+            seg.band = 2 * sag;
+          }
         }
-        FaceClassifier::Segment seg{a, b, std::max(2 * sag, tol_uv), line};
         if (!loop.empty()) {
           // Both pieces must use the very same joint, or the even-odd rule miscounts rays through it.
           if (loop.back().b.Distance(seg.a) > joint_tol) return nullptr;
@@ -285,11 +325,13 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
   if (fmap.Extent() != static_cast<int>(model.faces.size()) || emap.Extent() != static_cast<int>(model.edges.size()))
     throw StageError("geometry", "boundary model does not match the solid");
   impl_->edges.resize(emap.Extent());
-  std::vector<double> edge_tol(emap.Extent(), 0.0);  ///< OCCT's tolerance of the edge
+  std::vector<double> edge_tol(emap.Extent(), 0.0);  ///< OCCT's tolerance of the edge and its vertices
   for (int i = 1; i <= emap.Extent(); ++i) {
     EdgeQuery& q = impl_->edges[i - 1];
     q.edge = TopoDS::Edge(emap(i));
     edge_tol[i - 1] = BRep_Tool::Tolerance(q.edge);
+    for (TopExp_Explorer vx(q.edge, TopAbs_VERTEX); vx.More(); vx.Next())  // OCCT's "on" grows near vertices
+      edge_tol[i - 1] = std::max(edge_tol[i - 1], BRep_Tool::Tolerance(TopoDS::Vertex(vx.Current())));
     if (BRep_Tool::Degenerated(q.edge)) continue;
     q.curve = BRep_Tool::Curve(q.edge, q.first, q.last);
     if (q.curve.IsNull()) continue;
