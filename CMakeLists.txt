@@ -25,6 +25,8 @@ add_subdirectory(src/core)
 add_subdirectory(src/geometry)
 add_subdirectory(src/medial)
 add_subdirectory(src/frames)
+add_subdirectory(src/crossfield)
+add_subdirectory(src/network)
 add_subdirectory(src/io)
 add_subdirectory(src/app)
 

@@ -62,6 +62,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   medial->add_flag("-q,--quiet", quiet, "no progress output");
 
+  mhx::app::FieldsOptions fields_opts;
+  auto* fields = app.add_subcommand("fields", "stages 1-4: medial object, frames, cross fields, singularity lines");
+  fields->add_option("input", input, "STEP/IGES/BREP file or builtin:NAME[:k=v,...]")->required();
+  fields->add_option("-o,--output", outdir, "output folder (replaced whole at the end)")->required();
+  fields->add_option("--spacing", fields_opts.medial.medial.spacing, "boundary sample spacing / diagonal")
+      ->check(CLI::Range(1e-4, 0.5))
+      ->capture_default_str();
+  fields->add_option("--seed", fields_opts.medial.medial.seed, "sampling seed")->capture_default_str();
+  fields->add_option("--check-stride", fields_opts.medial.check_stride, "check every n-th medial point exactly")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  fields->add_flag("-q,--quiet", quiet, "no progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,6 +93,15 @@ int main(int argc, char** argv) {
       std::cout << "medial object: " << m["surfaces"] << " surfaces, " << m["edges"] << " edges, " << m["vertices"]
                 << " vertices, " << m["points"] << " points; max radius error " << m["max_radius_error"]
                 << " of the diagonal; " << report["time"]["medial_s"] << " s -> " << outdir << "\n";
+      return 0;
+    }
+    if (*fields) {
+      const auto ctx = make_context(quiet);
+      const auto report = mhx::app::fields_command(input, outdir, fields_opts, ctx);
+      const auto& sg = report["singularities"];
+      std::cout << "singularities: " << sg["positive"] << " positive, " << sg["negative"] << " negative ("
+                << sg["type1"] << " Type-1, " << sg["type2"] << " Type-2); cross-field index defect "
+                << report["crossfield"]["index_defect"] << " -> " << outdir << "\n";
       return 0;
     }
   } catch (const mhx::InputError& e) {

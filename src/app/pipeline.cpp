@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "io/fields_io.h"
 #include "io/medial_io.h"
 #include "io/output_dir.h"
 #include "medial/validate.h"
@@ -97,6 +98,78 @@ nlohmann::json medial_command(const std::string& input, const std::string& outdi
     throw StageError("output", e.what());
   }
   return run.report;
+}
+
+FieldsRun run_fields(const std::string& input, const FieldsOptions& options, const Context& ctx) {
+  FieldsRun run;
+  run.medial = run_medial(input, options.medial, ctx);
+  const auto& mo = run.medial.medial;
+  const auto& b = run.medial.boundary;
+  nlohmann::json& r = run.report();
+  geometry::ExactGeometry exact(run.medial.solid, b);
+
+  Stopwatch t_frames;
+  ctx.report("frames", 0);
+  run.frames = frames::fit_medial_frames(mo, b, exact);
+  r["time"]["frames_s"] = t_frames.seconds();
+  r["frames"] = {{"points", run.frames.frames.size()}};
+
+  Stopwatch t_cross;
+  run.crossfield = crossfield::compute_cross_fields(mo, run.frames, options.crossfield, ctx);
+  r["time"]["crossfield_s"] = t_cross.seconds();
+  nlohmann::json failed = nlohmann::json::array();
+  int singular_triangles = 0;
+  for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s) {
+    const auto& f = run.crossfield.surfaces[s];
+    if (!f.failure.empty()) failed.push_back({{"surface", s}, {"reason", f.failure}});
+    for (int i : f.index) singular_triangles += i != 0;
+  }
+  r["crossfield"] = {{"index_defect", run.crossfield.max_index_defect},
+                     {"singular_triangles", singular_triangles},
+                     {"failed_surfaces", failed}};
+  int worst = -1;
+  for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s) {
+    const auto& f = run.crossfield.surfaces[s];
+    if (f.failure.empty() && (worst < 0 || f.index_defect > run.crossfield.surfaces[worst].index_defect))
+      worst = static_cast<int>(s);
+  }
+  if (worst >= 0) {
+    const auto& f = run.crossfield.surfaces[worst];
+    r["crossfield"]["worst_surface"] = {{"surface", worst},
+                                        {"index_defect", f.index_defect},
+                                        {"euler", f.euler},
+                                        {"loops", f.loops},
+                                        {"boundary_term", f.boundary_term},
+                                        {"remeshed", mo.surfaces[worst].remeshed}};
+  }
+
+  Stopwatch t_sing;
+  ctx.report("singularities", 0);
+  run.singularities = network::find_singularities(mo, run.crossfield, b, exact, options.singularities);
+  r["time"]["singularities_s"] = t_sing.seconds();
+  const auto& sg = run.singularities;
+  r["singularities"] = {{"positive", sg.positive},
+                        {"negative", sg.negative},
+                        {"type1", sg.type1},
+                        {"type2", sg.type2},
+                        {"unused_points", sg.unused_points.size()}};
+  return run;
+}
+
+nlohmann::json fields_command(const std::string& input, const std::string& outdir, const FieldsOptions& options,
+                              const Context& ctx) {
+  FieldsRun run = run_fields(input, options, ctx);
+  try {
+    io::OutputDir out(outdir);
+    ctx.report("write", 0);
+    io::write_medial_files(out.file(""), run.medial.boundary, run.medial.medial);
+    io::write_fields_files(out.file(""), run.medial.medial, run.frames, run.crossfield, run.singularities);
+    std::ofstream(out.file("report.json")) << run.report().dump(2) << "\n";
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    throw StageError("output", e.what());
+  }
+  return run.report();
 }
 
 }  // namespace mhx::app

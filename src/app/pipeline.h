@@ -8,6 +8,9 @@
 #include "core/context.h"
 #include "geometry/geometry.h"
 #include "medial/medial.h"
+#include "crossfield/cross_field.h"
+#include "frames/medial_frames.h"
+#include "network/singularities.h"
 
 namespace mhx::app {
 
@@ -31,6 +34,28 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
 
 /// \brief Stages 1–2, then writes the VTK files and report.json into `outdir` (whole or not at all).
 nlohmann::json medial_command(const std::string& input, const std::string& outdir, const MedialOptions& options,
+                              const Context& ctx);
+
+/// Everything stages 1–4 produced.
+struct FieldsRun {
+  MedialRun medial;
+  frames::FrameSet frames;
+  crossfield::CrossField crossfield;
+  network::Singularities singularities;
+  nlohmann::json& report() { return medial.report; }
+};
+
+struct FieldsOptions {
+  MedialOptions medial;
+  crossfield::CrossFieldParams crossfield;
+  network::SingularityParams singularities;
+};
+
+/// \brief Stages 1–4 on `input`: medial object, frames, cross fields, singularity lines.
+FieldsRun run_fields(const std::string& input, const FieldsOptions& options, const Context& ctx);
+
+/// \brief Stages 1–4, then writes the stage 1–2 files, the field files and report.json.
+nlohmann::json fields_command(const std::string& input, const std::string& outdir, const FieldsOptions& options,
                               const Context& ctx);
 
 }  // namespace mhx::app

@@ -1,0 +1,263 @@
+// Cross fields on medial surfaces: transport, Dirichlet Laplace solve, indices, Poincaré–Hopf.
+#include "crossfield/cross_field.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+
+namespace mhx::crossfield {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Angle in (−π, π].
+double wrap(double a) {
+  a = std::fmod(a + kPi, 2 * kPi);
+  if (a <= 0) a += 2 * kPi;
+  return a - kPi;
+}
+
+Vec3 any_perpendicular(const Vec3& n) {
+  const Vec3 a = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : std::abs(n.y()) < 0.6 ? Vec3::UnitY() : Vec3::UnitZ();
+  return (a - a.dot(n) * n).normalized();
+}
+
+/// Angle, in vertex j's basis, of vertex i's e1 carried to j's tangent plane by the smallest
+/// rotation taking n_i to n_j (the discrete Levi-Civita transport).
+double transport_angle(const Vec3& ni, const Vec3& e1i, const Vec3& nj, const Vec3& e1j) {
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(ni, nj);
+  const Vec3 v = q * e1i;
+  const Vec3 e2j = nj.cross(e1j);
+  return std::atan2(v.dot(e2j), v.dot(e1j));
+}
+
+/// Angle in the tangent basis (e1, n × e1) of the projection of d onto the tangent plane.
+double tangent_angle(const Vec3& n, const Vec3& e1, const Vec3& d) {
+  const Vec3 e2 = n.cross(e1);
+  return std::atan2(d.dot(e2), d.dot(e1));
+}
+
+}  // namespace
+
+std::array<Vec3, 2> SurfaceCrossField::cross(int i) const {
+  const Vec3 e2 = normal[i].cross(e1[i]);
+  const Vec3 a = std::cos(theta[i]) * e1[i] + std::sin(theta[i]) * e2;
+  return {a, normal[i].cross(a)};
+}
+
+SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, MedialSurfaceId sid,
+                                              const frames::FrameSet& frames, const CrossFieldParams& params) {
+  const medial::MedialSurface& s = mo.surfaces[sid.index()];
+  SurfaceCrossField f;
+  const int nv = static_cast<int>(s.points.size()), nt = static_cast<int>(s.triangles.size());
+  auto pos = [&](int i) -> const Vec3& { return mo.points[s.points[i]].position; };
+  if (nv < 3 || nt < 1) {
+    f.failure = "empty mesh";
+    return f;
+  }
+  const std::string mesh_kind = s.remeshed ? "" : " (Voronoi-facet mesh, not re-meshed)";
+  // Normals (area-weighted) and tangent bases.
+  f.normal.assign(nv, Vec3::Zero());
+  for (const auto& t : s.triangles) {
+    const Vec3 n = (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0]));
+    for (int k = 0; k < 3; ++k) f.normal[t[k]] += n;
+  }
+  f.e1.resize(nv);
+  for (int i = 0; i < nv; ++i) {
+    if (f.normal[i].norm() == 0) {
+      f.failure = "vertex " + std::to_string(i) + " has no normal (degenerate triangles)" + mesh_kind;
+      return f;
+    }
+    f.normal[i].normalize();
+    f.e1[i] = any_perpendicular(f.normal[i]);
+  }
+  // Undirected edges with cotangent weights (clamped), and their transport angles (i < j).
+  std::map<std::pair<int, int>, double> weight;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const Vec3 u = pos(a) - pos(c), v = pos(b) - pos(c);
+      const double cot = u.dot(v) / std::max(u.cross(v).norm(), 1e-300);
+      weight[{std::min(a, b), std::max(a, b)}] += 0.5 * std::clamp(cot, 1e-3, 1e3);
+    }
+  std::map<std::pair<int, int>, double> rho;
+  for (const auto& [e, w] : weight) rho[e] = transport_angle(f.normal[e.first], f.e1[e.first], f.normal[e.second], f.e1[e.second]);
+  auto rho_of = [&](int i, int j) { return i < j ? rho.at({i, j}) : -rho.at({j, i}); };
+  // Euler characteristic of the surface the mesh stands for: a vertex where k triangle fans
+  // meet (the border touching itself) counts as k vertices.
+  f.euler = nv - static_cast<int>(weight.size()) + nt;
+  {
+    std::vector<std::vector<int>> around(nv);
+    for (int t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k) around[s.triangles[t][k]].push_back(t);
+    for (int v = 0; v < nv; ++v) {
+      const auto& ts = around[v];
+      std::vector<int> comp(ts.size());
+      for (size_t i = 0; i < ts.size(); ++i) comp[i] = static_cast<int>(i);
+      std::function<int(int)> find = [&](int i) { return comp[i] == i ? i : comp[i] = find(comp[i]); };
+      for (size_t i = 0; i < ts.size(); ++i)
+        for (size_t j = i + 1; j < ts.size(); ++j) {
+          int shared = 0;  // vertices the two triangles share besides v
+          for (int a : s.triangles[ts[i]])
+            for (int b : s.triangles[ts[j]]) shared += a == b && a != v;
+          if (shared > 0) comp[find(static_cast<int>(i))] = find(static_cast<int>(j));
+        }
+      int fans = 0;
+      for (size_t i = 0; i < ts.size(); ++i) fans += find(static_cast<int>(i)) == static_cast<int>(i);
+      if (fans > 1) f.euler += fans - 1;
+    }
+  }
+
+  // Boundary values from the frames of the border points.
+  f.theta.assign(nv, 0.0);
+  f.fixed.assign(nv, 0);
+  for (int i = 0; i < nv; ++i) {
+    const int fi = frames.frame_of_point[s.points[i]];
+    if (fi < 0 || !frames.frames[fi].determined) continue;
+    const frames::SH9 onto = frames::nearest_frame_with_axis(frames.frames[fi].sh, f.normal[i]);
+    const Eigen::Matrix3d axes = frames::rotation_from_sh(onto);
+    int along = 0;  // the axis along the normal; the next one lies in the tangent plane
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(axes.col(k).dot(f.normal[i])) > std::abs(axes.col(along).dot(f.normal[i]))) along = k;
+    f.theta[i] = tangent_angle(f.normal[i], f.e1[i], axes.col((along + 1) % 3));
+    f.fixed[i] = 1;
+  }
+  bool any_fixed = false;
+  for (char c : f.fixed) any_fixed |= c != 0;
+  if (!any_fixed) f.fixed[0] = 1;  // no frame on the border: the field is defined up to a rotation
+
+  // Free unknowns: u_i = exp(4iθ_i) as (re, im); E = Σ w |u_j − r_ij u_i|², r_ij = exp(4iρ_ij).
+  std::vector<int> slot(nv, -1);
+  int nfree = 0;
+  for (int i = 0; i < nv; ++i)
+    if (!f.fixed[i]) slot[i] = nfree++;
+  if (nfree > 0) {
+    std::vector<Eigen::Triplet<double>> trip;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * nfree);
+    std::vector<double> diag(nfree, 0.0);
+    auto add_block = [&](int r, int c, double re, double im) {  // complex (re + i im) as a 2x2 block
+      trip.emplace_back(2 * r, 2 * c, re), trip.emplace_back(2 * r, 2 * c + 1, -im);
+      trip.emplace_back(2 * r + 1, 2 * c, im), trip.emplace_back(2 * r + 1, 2 * c + 1, re);
+    };
+    for (const auto& [e, w] : weight) {
+      const auto [i, j] = e;
+      const double r = 4 * rho.at(e);
+      // Row of u_j: w (u_j − r u_i); row of u_i: w (u_i − conj(r) u_j).
+      for (const auto& [row, col, ang] : {std::tuple{j, i, r}, std::tuple{i, j, -r}}) {
+        if (slot[row] < 0) continue;
+        diag[slot[row]] += w;
+        const double cr = std::cos(ang), ci = std::sin(ang);
+        if (slot[col] >= 0) {
+          add_block(slot[row], slot[col], -w * cr, -w * ci);
+        } else {
+          const double ur = std::cos(4 * f.theta[col]), ui = std::sin(4 * f.theta[col]);
+          rhs[2 * slot[row]] += w * (cr * ur - ci * ui);
+          rhs[2 * slot[row] + 1] += w * (cr * ui + ci * ur);
+        }
+      }
+    }
+    double mean = 0;
+    for (double d : diag) mean += d / nfree;
+    for (int k = 0; k < nfree; ++k) add_block(k, k, diag[k] + params.regularisation * mean, 0);
+    Eigen::SparseMatrix<double> A(2 * nfree, 2 * nfree);
+    A.setFromTriplets(trip.begin(), trip.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if (solver.info() != Eigen::Success) {
+      f.failure = "the Laplace system could not be factored";
+      return f;
+    }
+    const Eigen::VectorXd x = solver.solve(rhs);
+    for (int i = 0; i < nv; ++i)
+      if (slot[i] >= 0) f.theta[i] = 0.25 * std::atan2(x[2 * slot[i] + 1], x[2 * slot[i]]);
+  }
+
+  // Jumps of the cross along directed edges, in 4θ units, antisymmetric by construction.
+  auto jump = [&](int i, int j) {
+    const int a = std::min(i, j), b = std::max(i, j);
+    const double d = wrap(4 * f.theta[b] - 4 * f.theta[a] - 4 * rho.at({a, b}));
+    return i < j ? d : -d;
+  };
+  // Index per triangle: (Σ jumps + 4 × holonomy)/2π, an integer number of quarter turns.
+  f.index.assign(nt, 0);
+  double worst_fraction = 0, sum_index = 0, sum_holonomy = 0;
+  for (int t = 0; t < nt; ++t) {
+    const auto& tri = s.triangles[t];
+    double jumps = 0, hol = 0;
+    for (int k = 0; k < 3; ++k) {
+      jumps += jump(tri[k], tri[(k + 1) % 3]);
+      hol += rho_of(tri[k], tri[(k + 1) % 3]);
+    }
+    hol = wrap(hol);
+    sum_holonomy += hol;
+    const double x = (jumps + 4 * hol) / (2 * kPi);
+    f.index[t] = static_cast<int>(std::lround(x));
+    worst_fraction = std::max(worst_fraction, std::abs(x - f.index[t]));
+    sum_index += f.index[t];
+  }
+  if (worst_fraction > 1e-6) f.failure = "triangle indices are not integers (off by " + std::to_string(worst_fraction) + ")";
+
+  // Border loops, oriented as their triangles, and the boundary term of Poincaré–Hopf.
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) directed[{t[k], t[(k + 1) % 3]}]++;
+  // Border edges a -> b (b -> a not in the mesh), chained into closed cycles edge by edge, so a
+  // vertex where the border touches itself is passed once per cycle through it.
+  std::multimap<int, int> next;
+  for (const auto& [e, n] : directed)
+    if (!directed.count({e.second, e.first})) next.emplace(e.first, e.second);
+  double boundary = 0;
+  while (!next.empty()) {
+    ++f.loops;
+    std::vector<int> loop;
+    int v = next.begin()->first;
+    const int start = v;
+    do {
+      const auto it = next.find(v);
+      if (it == next.end()) {
+        f.failure = "border does not close up at vertex " + std::to_string(v) + mesh_kind;
+        return f;
+      }
+      loop.push_back(v);
+      v = it->second;
+      next.erase(it);
+    } while (v != start);
+    const int m = static_cast<int>(loop.size());
+    std::vector<double> alpha(m);
+    for (int k = 0; k < m; ++k) {
+      const int a = loop[k], b = loop[(k + 1) % m];
+      alpha[k] = tangent_angle(f.normal[a], f.e1[a], pos(b) - pos(a));
+    }
+    double turning = 0, cross_turning = 0;
+    for (int k = 0; k < m; ++k) {
+      const int a = loop[k], b = loop[(k + 1) % m];
+      turning += wrap(alpha[(k + 1) % m] - alpha[k] - rho_of(a, b));
+      cross_turning += 0.25 * jump(a, b);
+    }
+    boundary += (turning - cross_turning) / (2 * kPi);
+  }
+  f.boundary_term = boundary;
+  f.index_defect = std::abs(sum_index / 4 - (f.euler - boundary));
+  if (f.index_defect > 1e-6 && !s.remeshed)
+    f.failure = "Poincare-Hopf fails by " + std::to_string(f.index_defect) +
+                ": the surface keeps its Voronoi-facet mesh, which is not a clean manifold";
+  return f;
+}
+
+CrossField compute_cross_fields(const medial::MedialObject& mo, const frames::FrameSet& frames,
+                                const CrossFieldParams& params, const Context& ctx) {
+  CrossField cf;
+  cf.surfaces.resize(mo.surfaces.size());
+  for (size_t s = 0; s < mo.surfaces.size(); ++s) {
+    ctx.report("cross fields", static_cast<double>(s) / std::max<size_t>(1, mo.surfaces.size()));
+    cf.surfaces[s] = compute_surface_cross_field(mo, MedialSurfaceId(static_cast<int>(s)), frames, params);
+    if (cf.surfaces[s].failure.empty()) cf.max_index_defect = std::max(cf.max_index_defect, cf.surfaces[s].index_defect);
+  }
+  return cf;
+}
+
+}  // namespace mhx::crossfield

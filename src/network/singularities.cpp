@@ -1,0 +1,307 @@
+// Singularity lines: Type-2 from the cross fields' singular triangles, Type-1 from the
+// cross-sections of medial edges (carried lines and flips where lines enter a surface).
+#include "network/singularities.h"
+
+#include "frames/medial_frames.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace mhx::network {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The 24 rotations of the cube (signed permutation matrices with determinant 1).
+const std::vector<Eigen::Matrix3d>& cube_group() {
+  static const std::vector<Eigen::Matrix3d> group = [] {
+    std::vector<Eigen::Matrix3d> g;
+    const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (const auto& pm : perm)
+      for (int signs = 0; signs < 8; ++signs) {
+        Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+        for (int r = 0; r < 3; ++r) m(r, pm[r]) = (signs >> r) & 1 ? -1.0 : 1.0;
+        if (m.determinant() > 0) g.push_back(m);
+      }
+    return g;
+  }();
+  return group;
+}
+
+/// The smallest rotation taking frame `from` onto frame `to` (axes as columns, up to the cube
+/// symmetries), as its component about `tau` (radians, right-handed).
+double twist(const Eigen::Matrix3d& from, const Eigen::Matrix3d& to, const Vec3& tau) {
+  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
+  double best_trace = -1e300;
+  for (const auto& sym : cube_group()) {
+    const Eigen::Matrix3d rel = to * sym * from.transpose();
+    if (rel.trace() > best_trace) best_trace = rel.trace(), best = rel;
+  }
+  const Eigen::AngleAxisd aa(best);
+  return aa.angle() * aa.axis().dot(tau);
+}
+
+/// Generator index of a boundary entity (faces through their generator's members).
+std::map<std::pair<int, int>, int> generator_of_entity(const medial::MedialObject& mo) {
+  std::map<std::pair<int, int>, int> out;
+  for (size_t g = 0; g < mo.generators.size(); ++g)
+    for (int m : mo.generators[g].members) out[{static_cast<int>(mo.generators[g].kind), m}] = static_cast<int>(g);
+  return out;
+}
+
+/// Nearest foot of p on the faces of generator g (nullopt if none projects inside).
+std::optional<Vec3> foot_on_generator(const medial::Generator& g, const geometry::ExactGeometry& exact,
+                                      const Vec3& p) {
+  std::optional<geometry::Foot> best;
+  for (int f : g.members) {
+    const auto foot = exact.project_to_face(FaceId(f), p);
+    if (foot && (!best || foot->distance < best->distance)) best = foot;
+  }
+  if (!best) return std::nullopt;
+  return best->point;
+}
+
+/// Walks along the cross field of one surface from a start point, choosing at each step the
+/// cross direction closest to the previous one; stops on the border, at a singular triangle,
+/// or after `max_length`.
+std::vector<Vec3> trace_cross_field(const medial::MedialObject& mo, const medial::MedialSurface& s,
+                                    const crossfield::SurfaceCrossField& f, const Vec3& start, Vec3 dir,
+                                    double step, double max_length) {
+  auto pos = [&](int i) -> const Vec3& { return mo.points[s.points[i]].position; };
+  const int nt = static_cast<int>(s.triangles.size());
+  std::map<std::pair<int, int>, std::vector<int>> edge_tris;
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
+      edge_tris[{std::min(a, b), std::max(a, b)}].push_back(t);
+    }
+  auto barycentric = [&](int t, const Vec3& x) {
+    const auto& tri = s.triangles[t];
+    const Vec3 a = pos(tri[0]), b = pos(tri[1]), c = pos(tri[2]);
+    const Vec3 n = (b - a).cross(c - a);
+    const double area = n.squaredNorm();
+    Eigen::Vector3d w;
+    w[0] = (c - b).cross(x - b).dot(n) / area;
+    w[1] = (a - c).cross(x - c).dot(n) / area;
+    w[2] = 1 - w[0] - w[1];
+    return w;
+  };
+  // Start in the triangle nearest to `start`.
+  int cur = 0;
+  double best = 1e300;
+  for (int t = 0; t < nt; ++t) {
+    const auto& tri = s.triangles[t];
+    const double d = ((pos(tri[0]) + pos(tri[1]) + pos(tri[2])) / 3 - start).norm();
+    if (d < best) best = d, cur = t;
+  }
+  std::vector<Vec3> line{start};
+  Vec3 x = start;
+  for (double length = 0; length < max_length; length += step) {
+    const auto& tri = s.triangles[cur];
+    Vec3 d = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const auto cr = f.cross(tri[k]);
+      Vec3 bestd = cr[0];
+      for (const Vec3& c : {cr[0], Vec3(-cr[0]), cr[1], Vec3(-cr[1])})
+        if (c.dot(dir) > bestd.dot(dir)) bestd = c;
+      d += bestd;
+    }
+    if (d.norm() == 0) break;
+    dir = d.normalized();
+    const Vec3 next = x + step * dir;
+    // Locate `next` among the current triangle and its neighbours (two rings).
+    std::set<int> ring{cur};
+    for (int pass = 0; pass < 2; ++pass) {
+      std::set<int> grown = ring;
+      for (int t : ring)
+        for (int k = 0; k < 3; ++k) {
+          const int a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
+          for (int u : edge_tris[{std::min(a, b), std::max(a, b)}]) grown.insert(u);
+        }
+      ring = grown;
+    }
+    int found = -1;
+    double found_min = -1e300;
+    for (int t : ring) {
+      const Eigen::Vector3d w = barycentric(t, next);
+      const double m = w.minCoeff();
+      if (m > found_min) found_min = m, found = t;
+    }
+    if (found < 0 || found_min < -1e-3) {  // left the surface through its border
+      line.push_back(next);
+      break;
+    }
+    x = next;
+    cur = found;
+    line.push_back(x);
+    if (f.index[cur] != 0) break;  // reached a singularity
+  }
+  return line;
+}
+
+}  // namespace
+
+int frame_turning_index(const medial::MedialPoint& p, const std::vector<std::vector<Vec3>>& directions,
+                        const Vec3& tangent, std::vector<Gap>* gaps) {
+  const Vec3 tau = tangent.normalized();
+  const Vec3 b1 = (std::abs(tau.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY()).cross(tau).normalized();
+  const Vec3 b2 = tau.cross(b1);
+  // Touches around the line, by the angle of their touching vectors across it.
+  std::vector<std::pair<double, int>> around;
+  std::vector<Vec3> face_dirs;
+  for (size_t i = 0; i < p.touches.size(); ++i)
+    if (directions[i].size() == 1) face_dirs.push_back(directions[i][0]);
+  std::vector<Eigen::Matrix3d> rot(p.touches.size(), Eigen::Matrix3d::Identity());
+  for (size_t i = 0; i < p.touches.size(); ++i) {
+    const Vec3 t = p.touches[i].vector;
+    const Vec3 d = t - t.dot(tau) * tau;
+    if (directions[i].empty() || t.norm() == 0 || d.norm() <= 1e-6 * t.norm()) continue;
+    frames::SH9 a;
+    if (directions[i].size() == 1 && p.touches[i].entity.kind == EntityKind::Face) {
+      std::vector<Vec3> others;
+      for (const Vec3& o : face_dirs)
+        if ((o - directions[i][0]).norm() > 1e-12) others.push_back(o);
+      a = frames::fit_frame_per_vector(directions[i][0], others);
+    } else {
+      a = frames::fit_frame_to_vectors(directions[i]);
+    }
+    rot[i] = frames::rotation_from_sh(a);
+    around.emplace_back(std::atan2(d.dot(b2), d.dot(b1)), static_cast<int>(i));
+  }
+  if (gaps) gaps->clear();
+  if (around.size() < 2) return 0;
+  std::sort(around.begin(), around.end());
+  double total = 0;
+  for (size_t k = 0; k < around.size(); ++k) {
+    const int i = around[k].second, j = around[(k + 1) % around.size()].second;
+    const double turn = twist(rot[i], rot[j], tau);
+    total += turn;
+    if (gaps) gaps->push_back({i, j, turn});
+  }
+  return static_cast<int>(std::lround(total / (kPi / 2)));
+}
+
+Singularities find_singularities(const medial::MedialObject& mo, const crossfield::CrossField& field,
+                                 const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
+                                 const SingularityParams& params) {
+  Singularities out;
+  // Type-2: singular triangles of surfaces between two faces, extruded to both faces.
+  for (size_t si = 0; si < mo.surfaces.size(); ++si) {
+    const auto& s = mo.surfaces[si];
+    const auto& f = field.surfaces[si];
+    if (!f.failure.empty()) continue;
+    const bool face_face = s.generators[0] >= 0 && s.generators[1] >= 0 &&
+                           mo.generators[s.generators[0]].kind == EntityKind::Face &&
+                           mo.generators[s.generators[1]].kind == EntityKind::Face;
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
+      if (f.index[t] == 0) continue;
+      const MedialSurfaceId sid(static_cast<int>(si));
+      if (!face_face) {
+        out.unused_points.emplace_back(sid, static_cast<int>(t));
+        continue;
+      }
+      const auto& tri = s.triangles[t];
+      const Vec3 c = (mo.points[s.points[tri[0]]].position + mo.points[s.points[tri[1]]].position +
+                      mo.points[s.points[tri[2]]].position) / 3;
+      const auto fa = foot_on_generator(mo.generators[s.generators[0]], exact, c);
+      const auto fb = foot_on_generator(mo.generators[s.generators[1]], exact, c);
+      SingularityLine line;
+      line.type = SingularityType::Type2;
+      line.index = f.index[t];
+      line.surface = sid;
+      line.triangle = static_cast<int>(t);
+      if (fa) line.polyline.push_back(*fa);
+      line.polyline.push_back(c);
+      if (fb) line.polyline.push_back(*fb);
+      out.lines.push_back(std::move(line));
+    }
+  }
+  // Type-1: along every medial edge, the cross-section index at each point.
+  const auto gen_of = generator_of_entity(mo);
+  for (size_t ei = 0; ei < mo.edges.size(); ++ei) {
+    const auto& e = mo.edges[ei];
+    const int n = static_cast<int>(e.polyline.size());
+    if (n < 3) continue;
+    std::vector<int> q(n, 0);
+    std::vector<std::vector<Gap>> gaps(n);
+    std::vector<char> usable(n, 0);
+    for (int k = 0; k < n; ++k) {
+      const auto& p = mo.points[e.polyline[k]];
+      if (p.radius <= 0) continue;
+      const Vec3 tangent = mo.points[e.polyline[std::min(k + 1, n - 1)]].position -
+                           mo.points[e.polyline[std::max(k - 1, 0)]].position;
+      if (tangent.norm() == 0) continue;
+      q[k] = frame_turning_index(p, frames::touch_directions(p, model, exact), tangent, &gaps[k]);
+      usable[k] = 1;
+    }
+    // Runs of constant index; a nonzero run is a line carried by the edge.
+    int k = 0;
+    int prev_run_end = -1, prev_q = 0;
+    while (k < n) {
+      if (!usable[k]) {
+        ++k;
+        continue;
+      }
+      int j = k;
+      while (j + 1 < n && usable[j + 1] && q[j + 1] == q[k]) ++j;
+      if (j > k && q[k] != 0) {
+        SingularityLine line;
+        line.type = SingularityType::Type1;
+        line.index = q[k];
+        line.edge = MedialEdgeId(static_cast<int>(ei));
+        for (int m = k; m <= j; ++m) line.polyline.push_back(mo.points[e.polyline[m]].position);
+        out.lines.push_back(std::move(line));
+      }
+      // A change of index between runs: a line enters the surface whose gap flipped.
+      if (prev_run_end >= 0 && j > k && prev_q != q[k]) {
+        const auto& pa = mo.points[e.polyline[prev_run_end]];
+        const auto& pb = mo.points[e.polyline[k]];
+        for (const Gap& gb : gaps[k]) {
+          for (const Gap& ga : gaps[prev_run_end]) {
+            if (!(pa.touches[ga.a].entity == pb.touches[gb.a].entity && pa.touches[ga.b].entity == pb.touches[gb.b].entity))
+              continue;
+            if (std::abs(ga.turn - gb.turn) < kPi / 4) continue;  // this pair's frames did not flip
+            // The surface between those two generators along this edge.
+            const auto g1 = gen_of.find({static_cast<int>(pb.touches[gb.a].entity.kind), pb.touches[gb.a].entity.index});
+            const auto g2 = gen_of.find({static_cast<int>(pb.touches[gb.b].entity.kind), pb.touches[gb.b].entity.index});
+            if (g1 == gen_of.end() || g2 == gen_of.end()) continue;
+            for (MedialSurfaceId sid : e.surfaces) {
+              const auto& s = mo.surfaces[sid.index()];
+              const std::set<int> want{g1->second, g2->second}, have{s.generators[0], s.generators[1]};
+              if (want != have || !field.surfaces[sid.index()].failure.empty()) continue;
+              const Vec3 start = 0.5 * (pa.position + pb.position);
+              const Vec3 tangent = pb.position - pa.position;
+              // Into the surface: across the edge, towards the bisector of the two touches.
+              const Vec3 bis = -(pb.touches[gb.a].vector.normalized() + pb.touches[gb.b].vector.normalized());
+              Vec3 dir = bis - bis.dot(tangent.normalized()) * tangent.normalized();
+              if (dir.norm() == 0) continue;
+              SingularityLine line;
+              line.type = SingularityType::Type1;
+              line.index = prev_q - q[k];
+              line.edge = MedialEdgeId(static_cast<int>(ei));
+              line.surface = sid;
+              line.polyline = trace_cross_field(mo, s, field.surfaces[sid.index()], start, dir.normalized(),
+                                                params.trace_step * mo.spacing, params.max_trace_length * model.diagonal);
+              if (line.polyline.size() >= 2) out.lines.push_back(std::move(line));
+            }
+          }
+        }
+      }
+      if (j > k) prev_run_end = j, prev_q = q[k];
+      k = j + 1;
+    }
+  }
+  for (const auto& l : out.lines) {
+    out.positive += l.index < 0;
+    out.negative += l.index > 0;
+    out.type1 += l.type == SingularityType::Type1;
+    out.type2 += l.type == SingularityType::Type2;
+  }
+  return out;
+}
+
+}  // namespace mhx::network
