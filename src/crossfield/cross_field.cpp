@@ -8,6 +8,8 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
+#include <set>
 
 namespace mhx::crossfield {
 
@@ -54,21 +56,58 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
                                               const frames::FrameSet& frames, const CrossFieldParams& params) {
   const medial::MedialSurface& s = mo.surfaces[sid.index()];
   SurfaceCrossField f;
-  const int nv = static_cast<int>(s.points.size()), nt = static_cast<int>(s.triangles.size());
   auto pos = [&](int i) -> const Vec3& { return mo.points[s.points[i]].position; };
+  // Triangles of (numerically) zero area carry no direction: the field lives on the others.
+  std::vector<std::array<int, 3>> tris;
+  std::vector<int> original;  // index into s.triangles of each of `tris`
+  {
+    double mean = 0;
+    for (const auto& t : s.triangles) mean += (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0])).norm();
+    mean /= std::max<size_t>(1, s.triangles.size());
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
+      const auto& q = s.triangles[t];
+      if ((pos(q[1]) - pos(q[0])).cross(pos(q[2]) - pos(q[0])).norm() > 1e-9 * mean) {
+        tris.push_back(q);
+        original.push_back(static_cast<int>(t));
+      }
+    }
+  }
+  const int nv = static_cast<int>(s.points.size()), nt = static_cast<int>(tris.size());
   if (nv < 3 || nt < 1) {
     f.failure = "empty mesh";
     return f;
   }
   const std::string mesh_kind = s.remeshed ? "" : " (Voronoi-facet mesh, not re-meshed)";
+  {
+    // The field needs an oriented manifold: every edge in at most two triangles, opposite ways.
+    std::map<std::pair<int, int>, int> uses;
+    int bad = 0;
+    for (const auto& t : tris)
+      for (int k = 0; k < 3; ++k) bad += ++uses[{t[k], t[(k + 1) % 3]}] == 2;
+    if (bad > 0) {
+      f.failure = "mesh is not an oriented manifold (" + std::to_string(bad) +
+                  " edges used twice the same way, or by more than two triangles)" + mesh_kind;
+      return f;
+    }
+  }
   // Normals (area-weighted) and tangent bases.
   f.normal.assign(nv, Vec3::Zero());
-  for (const auto& t : s.triangles) {
+  for (const auto& t : tris) {
     const Vec3 n = (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0]));
     for (int k = 0; k < 3; ++k) f.normal[t[k]] += n;
   }
+  std::vector<char> used(nv, 0);  // vertices of no triangle take no part (their cross is arbitrary)
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) used[t[k]] = 1;
+  int nused = 0;
+  for (char u : used) nused += u;
   f.e1.resize(nv);
   for (int i = 0; i < nv; ++i) {
+    if (!used[i]) {
+      f.normal[i] = Vec3::UnitZ();
+      f.e1[i] = Vec3::UnitX();
+      continue;
+    }
     if (f.normal[i].norm() == 0) {
       f.failure = "vertex " + std::to_string(i) + " has no normal (degenerate triangles)" + mesh_kind;
       return f;
@@ -78,7 +117,7 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
   }
   // Undirected edges with cotangent weights (clamped), and their transport angles (i < j).
   std::map<std::pair<int, int>, double> weight;
-  for (const auto& t : s.triangles)
+  for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
       const Vec3 u = pos(a) - pos(c), v = pos(b) - pos(c);
@@ -90,11 +129,11 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
   auto rho_of = [&](int i, int j) { return i < j ? rho.at({i, j}) : -rho.at({j, i}); };
   // Euler characteristic of the surface the mesh stands for: a vertex where k triangle fans
   // meet (the border touching itself) counts as k vertices.
-  f.euler = nv - static_cast<int>(weight.size()) + nt;
+  f.euler = nused - static_cast<int>(weight.size()) + nt;
   {
     std::vector<std::vector<int>> around(nv);
     for (int t = 0; t < nt; ++t)
-      for (int k = 0; k < 3; ++k) around[s.triangles[t][k]].push_back(t);
+      for (int k = 0; k < 3; ++k) around[tris[t][k]].push_back(t);
     for (int v = 0; v < nv; ++v) {
       const auto& ts = around[v];
       std::vector<int> comp(ts.size());
@@ -103,8 +142,8 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
       for (size_t i = 0; i < ts.size(); ++i)
         for (size_t j = i + 1; j < ts.size(); ++j) {
           int shared = 0;  // vertices the two triangles share besides v
-          for (int a : s.triangles[ts[i]])
-            for (int b : s.triangles[ts[j]]) shared += a == b && a != v;
+          for (int a : tris[ts[i]])
+            for (int b : tris[ts[j]]) shared += a == b && a != v;
           if (shared > 0) comp[find(static_cast<int>(i))] = find(static_cast<int>(j));
         }
       int fans = 0;
@@ -135,7 +174,7 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
   std::vector<int> slot(nv, -1);
   int nfree = 0;
   for (int i = 0; i < nv; ++i)
-    if (!f.fixed[i]) slot[i] = nfree++;
+    if (!f.fixed[i] && used[i]) slot[i] = nfree++;
   if (nfree > 0) {
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * nfree);
@@ -183,10 +222,10 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
     return i < j ? d : -d;
   };
   // Index per triangle: (Σ jumps + 4 × holonomy)/2π, an integer number of quarter turns.
-  f.index.assign(nt, 0);
+  f.index.assign(s.triangles.size(), 0);
   double worst_fraction = 0, sum_index = 0, sum_holonomy = 0;
   for (int t = 0; t < nt; ++t) {
-    const auto& tri = s.triangles[t];
+    const auto& tri = tris[t];
     double jumps = 0, hol = 0;
     for (int k = 0; k < 3; ++k) {
       jumps += jump(tri[k], tri[(k + 1) % 3]);
@@ -195,37 +234,54 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
     hol = wrap(hol);
     sum_holonomy += hol;
     const double x = (jumps + 4 * hol) / (2 * kPi);
-    f.index[t] = static_cast<int>(std::lround(x));
-    worst_fraction = std::max(worst_fraction, std::abs(x - f.index[t]));
-    sum_index += f.index[t];
+    const int index = static_cast<int>(std::lround(x));
+    f.index[original[t]] = index;
+    worst_fraction = std::max(worst_fraction, std::abs(x - index));
+    sum_index += index;
   }
   if (worst_fraction > 1e-6) f.failure = "triangle indices are not integers (off by " + std::to_string(worst_fraction) + ")";
 
   // Border loops, oriented as their triangles, and the boundary term of Poincaré–Hopf.
   std::map<std::pair<int, int>, int> directed;
-  for (const auto& t : s.triangles)
+  for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) directed[{t[k], t[(k + 1) % 3]}]++;
-  // Border edges a -> b (b -> a not in the mesh), chained into closed cycles edge by edge, so a
-  // vertex where the border touches itself is passed once per cycle through it.
-  std::multimap<int, int> next;
+  // Border edges a -> b (b -> a not in the mesh), chained into closed cycles. From an incoming
+  // border edge u -> v the next one is found by turning about v through v's triangles, so at a
+  // vertex where the border touches itself each cycle stays within its own fan of triangles.
+  std::map<std::pair<int, int>, int> third;  // directed edge -> the third vertex of its triangle
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) third[{t[k], t[(k + 1) % 3]}] = t[(k + 2) % 3];
+  std::set<std::pair<int, int>> border;
   for (const auto& [e, n] : directed)
-    if (!directed.count({e.second, e.first})) next.emplace(e.first, e.second);
+    if (!directed.count({e.second, e.first})) border.insert(e);
+  auto next_border = [&](int u, int v) -> std::optional<int> {
+    int w = third.at({u, v});  // the triangle of u -> v goes on with v -> w
+    for (size_t guard = 0; guard <= tris.size(); ++guard) {
+      if (border.count({v, w})) return w;
+      const auto it = third.find({w, v});  // the triangle across v -> w, which has w -> v
+      if (it == third.end()) return std::nullopt;
+      w = it->second;
+    }
+    return std::nullopt;
+  };
   double boundary = 0;
-  while (!next.empty()) {
+  while (!border.empty()) {
     ++f.loops;
     std::vector<int> loop;
-    int v = next.begin()->first;
-    const int start = v;
-    do {
-      const auto it = next.find(v);
-      if (it == next.end()) {
+    const auto first = *border.begin();
+    int u = first.first, v = first.second;
+    border.erase(first);
+    loop.push_back(u);
+    while (v != first.first) {
+      const auto w = next_border(u, v);
+      if (!w) {
         f.failure = "border does not close up at vertex " + std::to_string(v) + mesh_kind;
         return f;
       }
       loop.push_back(v);
-      v = it->second;
-      next.erase(it);
-    } while (v != start);
+      border.erase({v, *w});
+      u = v, v = *w;
+    }
     const int m = static_cast<int>(loop.size());
     std::vector<double> alpha(m);
     for (int k = 0; k < m; ++k) {
@@ -235,7 +291,19 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
     double turning = 0, cross_turning = 0;
     for (int k = 0; k < m; ++k) {
       const int a = loop[k], b = loop[(k + 1) % m];
-      turning += wrap(alpha[(k + 1) % m] - alpha[k] - rho_of(a, b));
+      // The tangent turns at b by (α_b − α_a − ρ_ab) mod 2π; the branch is the one nearest to
+      // π − (b's interior angle), which also settles cusps of the border (turns near ±π).
+      const int c = loop[(k + 2) % m];
+      double inner = 0;
+      for (int prev = a, w = third.at({a, b}), guard = 0;; ++guard) {  // b's fan, from a -> b to b -> c
+        inner += std::acos(std::clamp((pos(prev) - pos(b)).normalized().dot((pos(w) - pos(b)).normalized()), -1.0, 1.0));
+        const auto across = third.find({w, b});  // the triangle across b -> w
+        if (w == c || across == third.end() || guard > nt) break;
+        prev = w;
+        w = across->second;
+      }
+      const double expect = kPi - inner;
+      turning += expect + wrap(alpha[(k + 1) % m] - alpha[k] - rho_of(a, b) - expect);
       cross_turning += 0.25 * jump(a, b);
     }
     boundary += (turning - cross_turning) / (2 * kPi);

@@ -90,6 +90,35 @@ TEST(Cli, MedialWritesFilesAndReportKeys) {
   EXPECT_NE(r.err.find("[medialhex]"), std::string::npos);
 }
 
+TEST(Cli, FieldsWritesFilesAndReportKeys) {
+  const fs::path out = fresh_dir("fields_prism");
+  const Result r = run("fields builtin:short_prism -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"medial_surfaces.vtu", "frames.vtu", "crosses.vtu", "singularity_lines.vtu",
+                        "singular_points.vtu", "report.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  for (const char* k : {"positive", "negative", "type1", "type2"}) EXPECT_TRUE(rep["singularities"].contains(k)) << k;
+  EXPECT_EQ(rep["singularities"]["negative"], 1);
+  EXPECT_EQ(rep["singularities"]["positive"], 0);
+  EXPECT_LT(rep["crossfield"]["index_defect"].get<double>(), 1e-9);
+  for (const char* k : {"frames_s", "crossfield_s", "singularities_s"}) EXPECT_TRUE(rep["time"].contains(k)) << k;
+  const std::string crosses = slurp(out / "crosses.vtu");
+  for (const char* a : {"Name=\"cross_u\"", "Name=\"cross_v\"", "Name=\"index\""})
+    EXPECT_NE(crosses.find(a), std::string::npos) << a;
+  const std::string lines = slurp(out / "singularity_lines.vtu");
+  for (const char* a : {"Name=\"sign\"", "Name=\"type\""}) EXPECT_NE(lines.find(a), std::string::npos) << a;
+  const std::string frames = slurp(out / "frames.vtu");
+  for (const char* a : {"Name=\"axis_1\"", "Name=\"axis_2\"", "Name=\"axis_3\""})
+    EXPECT_NE(frames.find(a), std::string::npos) << a;
+  // Bad input: one line, non-zero, nothing written.
+  const fs::path none = fresh_dir("fields_missing");
+  const Result bad = run("fields /nonexistent.step -o " + none.string());
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_EQ(error_lines(bad.err).size(), 1u);
+  EXPECT_FALSE(fs::exists(none));
+}
+
 TEST(Cli, ModelsListsEveryBuiltinWithParameters) {
   const Result r = run("models");
   ASSERT_EQ(r.code, 0);

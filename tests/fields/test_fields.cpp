@@ -1,0 +1,250 @@
+// Stages 3–4: frames fitted to touching vectors, cross fields (Poincaré–Hopf on every surface),
+// and singularity lines on the paper's own cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "network/singularities.h"
+#include "test_support.h"
+
+using namespace mhx;
+
+namespace {
+
+const app::FieldsRun& fields_run(const std::string& input) {
+  static std::map<std::string, app::FieldsRun> cache;
+  auto it = cache.find(input);
+  if (it == cache.end()) {
+    app::FieldsOptions opt;
+    opt.medial.check_stride = 50;
+    it = cache.emplace(input, app::run_fields(input, opt, {})).first;
+  }
+  return it->second;
+}
+
+std::vector<std::string> all_inputs() {
+  std::vector<std::string> in = test::builtin_specs();
+  for (const auto& m : test::hexme_generic()) in.push_back(test::model_path("hexme/" + m));
+  return in;
+}
+
+/// Whether a sheet mesh is a clean oriented manifold: no edge used twice the same way.
+bool oriented_manifold(const medial::MedialSurface& s) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (++uses[{t[k], t[(k + 1) % 3]}] > 1) return false;
+  return true;
+}
+
+int count(const network::Singularities& s, network::SingularityType type, int index) {
+  int n = 0;
+  for (const auto& l : s.lines) n += l.type == type && l.index == index;
+  return n;
+}
+
+}  // namespace
+
+class FieldsOnEveryModel : public ::testing::TestWithParam<std::string> {};
+
+// Σ indices = χ − (turning of the border tangent − turning of the cross)/2π, surface by
+// surface; a field is skipped only on a sheet whose stage-2 mesh is not a clean manifold.
+TEST_P(FieldsOnEveryModel, PoincareHopfHoldsOnEverySurface) {
+  const auto& run = fields_run(GetParam());
+  const auto& mo = run.medial.medial;
+  int computed = 0;
+  for (size_t s = 0; s < mo.surfaces.size(); ++s) {
+    const auto& f = run.crossfield.surfaces[s];
+    if (!f.failure.empty()) {
+      EXPECT_TRUE(!mo.surfaces[s].remeshed || !oriented_manifold(mo.surfaces[s]))
+          << "surface " << s << " failed on a clean mesh: " << f.failure;
+      continue;
+    }
+    ++computed;
+    EXPECT_LT(f.index_defect, 1e-9) << "surface " << s;
+    int sum = 0;
+    for (int i : f.index) sum += i;
+    EXPECT_NEAR(sum / 4.0, f.euler - f.boundary_term, 1e-9) << "surface " << s;
+    // The boundary term is a whole number of quarter turns.
+    EXPECT_NEAR(4 * f.boundary_term, std::round(4 * f.boundary_term), 1e-9) << "surface " << s;
+  }
+  EXPECT_GT(computed, static_cast<int>(mo.surfaces.size()) * 2 / 3);
+  EXPECT_LT(run.crossfield.max_index_defect, 1e-9);
+}
+
+// Crosses are unit, tangent to their surface and orthogonal; fixed ones come from frames.
+TEST_P(FieldsOnEveryModel, CrossesAreTangentOrthonormal) {
+  const auto& run = fields_run(GetParam());
+  for (const auto& f : run.crossfield.surfaces) {
+    if (!f.failure.empty()) continue;
+    for (size_t i = 0; i < f.theta.size(); ++i) {
+      const auto c = f.cross(static_cast<int>(i));
+      EXPECT_NEAR(c[0].norm(), 1, 1e-9);
+      EXPECT_NEAR(c[0].dot(c[1]), 0, 1e-9);
+      EXPECT_NEAR(c[0].dot(f.normal[i]), 0, 1e-9);
+    }
+  }
+}
+
+// Every Type-2 line runs from one boundary face of its surface, through the singular point,
+// to the other, along touching vectors: both ends at the same distance (the radius).
+TEST_P(FieldsOnEveryModel, TypeTwoLinesSpanTheirSurface) {
+  const auto& run = fields_run(GetParam());
+  geometry::ExactGeometry exact(run.medial.solid, run.medial.boundary);
+  for (const auto& l : run.singularities.lines) {
+    if (l.type != network::SingularityType::Type2) continue;
+    ASSERT_EQ(l.polyline.size(), 3u);
+    const double ra = (l.polyline[0] - l.polyline[1]).norm(), rb = (l.polyline[2] - l.polyline[1]).norm();
+    EXPECT_NEAR(ra, rb, 0.05 * (ra + rb) + 1e-9);
+    EXPECT_LT(exact.distance_to_boundary_fast(l.polyline[0]), 1e-9 * run.medial.boundary.diagonal);
+    EXPECT_LT(exact.distance_to_boundary_fast(l.polyline[2]), 1e-9 * run.medial.boundary.diagonal);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Fields, FieldsOnEveryModel, ::testing::ValuesIn(all_inputs()),
+                         [](const auto& info) {
+                           std::string n = std::filesystem::path(info.param).stem().string();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+// Paper Fig. 9: a short triangular prism has one negative Type-2 line, a pentagonal one positive.
+TEST(Singularities, ShortPrisms) {
+  const auto& tri = fields_run("builtin:short_prism").singularities;
+  EXPECT_EQ(tri.lines.size(), 1u);
+  EXPECT_EQ(count(tri, network::SingularityType::Type2, +1), 1);
+  const auto& pent = fields_run("builtin:short_prism:n=5").singularities;
+  EXPECT_EQ(pent.lines.size(), 1u);
+  EXPECT_EQ(count(pent, network::SingularityType::Type2, -1), 1);
+  // The singular point is at the centre of the mid-surface.
+  for (const auto* s : {&tri, &pent}) {
+    ASSERT_EQ(s->lines.size(), 1u);
+    const auto& mid = s->lines[0].polyline[1];
+    EXPECT_LT(std::hypot(mid.x(), mid.y()), 0.1);
+  }
+}
+
+// Paper Fig. 8: a long prism's central medial edge carries one Type-1 line: negative for a
+// triangle, positive for a pentagon; it runs along the axis.
+TEST(Singularities, LongPrisms) {
+  for (const auto& [input, index] : {std::pair{"builtin:long_prism", +1}, std::pair{"builtin:long_prism:n=5", -1}}) {
+    SCOPED_TRACE(input);
+    const auto& run = fields_run(input);
+    const auto& s = run.singularities;
+    ASSERT_EQ(s.lines.size(), 1u);
+    EXPECT_EQ(count(s, network::SingularityType::Type1, index), 1);
+    const auto& l = s.lines[0];
+    ASSERT_TRUE(l.edge.valid());
+    for (const auto& p : l.polyline) EXPECT_LT(std::hypot(p.x(), p.y()), 1e-6);
+    // The edge carrying it touches the side faces only (three or five of them).
+    const auto& e = run.medial.medial.edges[l.edge.index()];
+    EXPECT_EQ(static_cast<int>(e.generators.size()), index > 0 ? 3 : 5);
+  }
+}
+
+// A box needs no singularity; a thin half-disc plate needs two negative ones (paper Fig. 10).
+TEST(Singularities, BoxAndHalfDisc) {
+  EXPECT_TRUE(fields_run("builtin:box").singularities.lines.empty());
+  const auto& hd = fields_run("builtin:half_disc").singularities;
+  EXPECT_EQ(hd.lines.size(), 2u);
+  EXPECT_EQ(count(hd, network::SingularityType::Type2, +1), 2);
+}
+
+// Paper Fig. 5 (left): frames fit the touching vectors and are not turned to follow medial
+// edges. On a box, every frame is the box's own (axes along x, y, z), also on the diagonal
+// medial edges towards the corners; the crosses on the mid-surface's border are therefore at
+// 45° to those diagonal edges, and no singularity appears.
+TEST(Frames, BoxFramesFollowTheFacesNotTheMedialEdges) {
+  const auto& run = fields_run("builtin:box");
+  for (const auto& f : run.frames.frames) {
+    if (!f.determined) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = f.axes.col(k).cwiseAbs();
+      EXPECT_NEAR(a.maxCoeff(), 1.0, 1e-6) << "frame at point " << f.point;
+    }
+  }
+  // Some medial edges of the box are diagonal: not along any axis.
+  const auto& mo = run.medial.medial;
+  int diagonal = 0;
+  for (const auto& e : mo.edges) {
+    const Eigen::Vector3d d =
+        (mo.points[e.polyline.back()].position - mo.points[e.polyline.front()].position).normalized().cwiseAbs();
+    diagonal += d.maxCoeff() < 0.99;
+  }
+  EXPECT_GT(diagonal, 0);
+}
+
+// At a box's medial vertex the ball touches four faces; its frame is the box's.
+TEST(Frames, FitToTouchingVectors) {
+  const auto& run = fields_run("builtin:box");
+  const auto& mo = run.medial.medial;
+  ASSERT_FALSE(mo.vertices.empty());
+  for (const auto& v : mo.vertices) {
+    const int fi = run.frames.frame_of_point[v.point];
+    ASSERT_GE(fi, 0);
+    EXPECT_TRUE(run.frames.frames[fi].determined);
+    EXPECT_LT(frames::frame_distance(run.frames.frames[fi].sh, frames::sh_reference_frame()), 1e-6);
+  }
+  // On the long triangular prism's axis, one frame axis is along the axis (z).
+  const auto& lp = fields_run("builtin:long_prism");
+  for (const auto& l : lp.singularities.lines) {
+    const auto& e = lp.medial.medial.edges[l.edge.index()];
+    for (size_t k = 1; k + 1 < e.polyline.size(); ++k) {
+      const auto& f = lp.frames.frames[lp.frames.frame_of_point[e.polyline[k]]];
+      EXPECT_NEAR(f.axes.cwiseAbs().row(2).maxCoeff(), 1.0, 1e-6);
+    }
+  }
+}
+
+// The frame-turning index about a line on hand-made touching vectors.
+TEST(Singularities, FrameTurningIndex) {
+  const double pi = std::acos(-1.0);
+  auto point_with = [&](const std::vector<Eigen::Vector3d>& dirs) {
+    medial::MedialPoint p;
+    p.radius = 1;
+    for (size_t i = 0; i < dirs.size(); ++i)
+      p.touches.push_back({EntityRef::face(FaceId(static_cast<int>(i))), dirs[i].normalized()});
+    return p;
+  };
+  auto directions = [](const medial::MedialPoint& p) {
+    std::vector<std::vector<Eigen::Vector3d>> d;
+    for (const auto& t : p.touches) d.push_back({t.vector.normalized()});
+    return d;
+  };
+  for (const auto& [n, expected] : {std::pair{3, +1}, std::pair{4, 0}, std::pair{5, -1}, std::pair{6, -2}}) {
+    std::vector<Eigen::Vector3d> dirs;
+    for (int k = 0; k < n; ++k) dirs.emplace_back(std::cos(2 * pi * k / n + 0.3), std::sin(2 * pi * k / n + 0.3), 0);
+    const auto p = point_with(dirs);
+    EXPECT_EQ(network::frame_turning_index(p, directions(p), Eigen::Vector3d::UnitZ()), expected) << n << " faces";
+  }
+  // A cube corner seen along its diagonal: three faces at 120° around the line, but no turn.
+  const auto corner = point_with({-Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitZ()});
+  EXPECT_EQ(network::frame_turning_index(corner, directions(corner), Eigen::Vector3d(1, 1, 1)), 0);
+  // Three faces seen across a seam of a box (up, down, side): no turn.
+  const auto seam = point_with({Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()});
+  EXPECT_EQ(network::frame_turning_index(seam, directions(seam), Eigen::Vector3d::UnitY()), 0);
+}
+
+// Surfaces with holes (the plate with holes' mid-surface) get a field, and the failed ones
+// are named with a reason.
+TEST(CrossField, SurfacesWithHolesAndFailures) {
+  const auto& run = fields_run("builtin:plate_holes");
+  int holes = 0;
+  for (const auto& f : run.crossfield.surfaces) {
+    EXPECT_TRUE(f.failure.empty()) << f.failure;
+    holes += f.loops > 1;
+  }
+  EXPECT_GT(holes, 0);
+  const auto& report = run.medial.report["crossfield"]["failed_surfaces"];
+  const auto& lb = fields_run("builtin:l_bracket");
+  int failed = 0;
+  for (const auto& f : lb.crossfield.surfaces) failed += !f.failure.empty();
+  EXPECT_EQ(static_cast<int>(lb.medial.report["crossfield"]["failed_surfaces"].size()), failed);
+  for (const auto& f : lb.medial.report["crossfield"]["failed_surfaces"]) {
+    EXPECT_TRUE(f.contains("surface"));
+    EXPECT_FALSE(f["reason"].get<std::string>().empty());
+  }
+  EXPECT_TRUE(report.empty());
+}
