@@ -27,6 +27,7 @@ test: build
 
 bench: build
 	$(BUILD)/bench/bench_medial
+	$(BUILD)/bench/bench_fields
 
 clean:
 	rm -rf $(BUILD) out

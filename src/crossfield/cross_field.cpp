@@ -1,6 +1,8 @@
 // Cross fields on medial surfaces: transport, Dirichlet Laplace solve, indices, Poincaré–Hopf.
 #include "crossfield/cross_field.h"
 
+#include "core/parallel.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -320,11 +322,20 @@ CrossField compute_cross_fields(const medial::MedialObject& mo, const frames::Fr
                                 const CrossFieldParams& params, const Context& ctx) {
   CrossField cf;
   cf.surfaces.resize(mo.surfaces.size());
-  for (size_t s = 0; s < mo.surfaces.size(); ++s) {
-    ctx.report("cross fields", static_cast<double>(s) / std::max<size_t>(1, mo.surfaces.size()));
+  ctx.report("cross fields", 0);
+  // Largest surfaces first, so that the two workers finish together.
+  std::vector<std::size_t> order(mo.surfaces.size());
+  for (std::size_t s = 0; s < order.size(); ++s) order[s] = s;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return mo.surfaces[a].triangles.size() > mo.surfaces[b].triangles.size();
+  });
+  parallel_for(order.size(), static_cast<std::size_t>(std::max(1, params.threads)), [&](std::size_t, std::size_t k) {
+    const std::size_t s = order[k];
     cf.surfaces[s] = compute_surface_cross_field(mo, MedialSurfaceId(static_cast<int>(s)), frames, params);
-    if (cf.surfaces[s].failure.empty()) cf.max_index_defect = std::max(cf.max_index_defect, cf.surfaces[s].index_defect);
-  }
+  }, 2);
+  for (const auto& f : cf.surfaces)
+    if (f.failure.empty()) cf.max_index_defect = std::max(cf.max_index_defect, f.index_defect);
+  ctx.report("cross fields", 1);
   return cf;
 }
 

@@ -20,6 +20,8 @@ struct CrossFieldParams {
   /// Relative weight of a tiny diagonal term keeping the system definite where a free region
   /// touches no fixed vertex.
   double regularisation = 1e-9;
+  /// Worker threads (surfaces are independent; the result does not depend on this).
+  int threads = 2;
 };
 
 /// \brief The cross field of one medial surface. Local vertex i is MedialSurface::points[i].

@@ -2,6 +2,9 @@
 #include "frames/medial_frames.h"
 
 #include <algorithm>
+#include <memory>
+
+#include "core/parallel.h"
 
 namespace mhx::frames {
 
@@ -80,13 +83,14 @@ PointFrame fit_point_frame(const medial::MedialObject& mo, int point, const geom
 }
 
 FrameSet fit_medial_frames(const medial::MedialObject& mo, const geometry::BoundaryModel& model,
-                           const geometry::ExactGeometry& exact) {
+                           const geometry::ExactGeometry& exact, int threads) {
   FrameSet fs;
   fs.frame_of_point.assign(mo.points.size(), -1);
+  std::vector<int> points;  // in a fixed order: seams, junctions, sheet borders
   auto add = [&](int p) {
     if (p < 0 || fs.frame_of_point[p] >= 0) return;
-    fs.frame_of_point[p] = static_cast<int>(fs.frames.size());
-    fs.frames.push_back(fit_point_frame(mo, p, model, exact));
+    fs.frame_of_point[p] = static_cast<int>(points.size());
+    points.push_back(p);
   };
   for (const auto& e : mo.edges)
     for (int p : e.polyline) add(p);
@@ -104,6 +108,14 @@ FrameSet fit_medial_frames(const medial::MedialObject& mo, const geometry::Bound
       i = j;
     }
   }
+  // One exact-geometry instance per worker (OpenCASCADE's projectors keep state).
+  const std::size_t workers = static_cast<std::size_t>(std::max(1, threads));
+  std::vector<std::unique_ptr<geometry::ExactGeometry>> clones;
+  for (std::size_t w = 1; w < workers; ++w) clones.push_back(exact.clone());
+  fs.frames.resize(points.size());
+  parallel_for(points.size(), workers, [&](std::size_t w, std::size_t i) {
+    fs.frames[i] = fit_point_frame(mo, points[i], model, w == 0 ? exact : *clones[w - 1]);
+  });
   return fs;
 }
 

@@ -43,8 +43,9 @@ std::vector<std::vector<Eigen::Vector3d>> touch_directions(const medial::MedialP
 PointFrame fit_point_frame(const medial::MedialObject& mo, int point, const geometry::BoundaryModel& model,
                            const geometry::ExactGeometry& exact);
 
-/// \brief Frames on all seam, junction and sheet-border points.
+/// \brief Frames on all seam, junction and sheet-border points, on `threads` worker threads
+/// (the result does not depend on their number).
 FrameSet fit_medial_frames(const medial::MedialObject& mo, const geometry::BoundaryModel& model,
-                           const geometry::ExactGeometry& exact);
+                           const geometry::ExactGeometry& exact, int threads = 2);
 
 }  // namespace mhx::frames

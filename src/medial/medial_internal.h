@@ -4,9 +4,9 @@
 #include <Eigen/Core>
 #include <array>
 #include <optional>
-#include <thread>
 #include <vector>
 
+#include "core/parallel.h"
 #include "medial/medial.h"
 
 namespace mhx::medial::detail {
@@ -101,19 +101,7 @@ struct VoronoiResult {
 
 /// Runs fn(worker, i) for i in [0, n) on `workers` threads (worker w takes i ≡ w mod workers).
 /// Results must be stored by i, so that the outcome does not depend on the scheduling.
-template <class Fn>
-void parallel_for(std::size_t n, std::size_t workers, Fn fn) {
-  if (workers <= 1 || n < 64) {
-    for (std::size_t i = 0; i < n; ++i) fn(std::size_t{0}, i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < workers; ++w)
-    pool.emplace_back([&, w] {
-      for (std::size_t i = w; i < n; i += workers) fn(w, i);
-    });
-  for (auto& t : pool) t.join();
-}
+using ::mhx::parallel_for;
 
 /// A triangulation of a planar domain.
 struct Mesh2d {
