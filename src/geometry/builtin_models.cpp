@@ -2,6 +2,11 @@
 #include "geometry/builtin_models.h"
 
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeSolid.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
+#include <BRepFill.hxx>
+#include <BRepLib.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
@@ -98,6 +103,41 @@ TopoDS_Shape plate_boss(double lx, double ly, double t, double bx, double by, do
   return clean(BRepAlgoAPI_Fuse(plate, boss).Shape());
 }
 
+/// Paper Fig. 7: an elongated triangular prism (along z) whose section changes along its length.
+/// The corner at A keeps angle `a`; the corner at B opens from `b0` to `b1`, so the side face
+/// through B twists (a ruled face) and the angle between the touching vectors of the bottom and
+/// that face, 180° − b, passes 135° where b passes 45°.
+TopoDS_Shape flip_prism(double width, double length, double a_deg, double b0_deg, double b1_deg) {
+  const double a = a_deg * M_PI / 180;
+  auto apex = [&](double b_deg, double z) {
+    const double b = b_deg * M_PI / 180;
+    if (a + b >= M_PI - 1e-6) throw InputError("builtin flip_prism: corner angles a + b must stay below 180");
+    const double s = width * std::sin(b) / std::sin(a + b);  // |AC|, law of sines
+    return gp_Pnt(s * std::cos(a), s * std::sin(a), z);
+  };
+  const gp_Pnt A0(0, 0, 0), B0(width, 0, 0), C0 = apex(b0_deg, 0);
+  const gp_Pnt A1(0, 0, length), B1(width, 0, length), C1 = apex(b1_deg, length);
+  auto planar = [](std::initializer_list<gp_Pnt> pts) {
+    BRepBuilderAPI_MakePolygon poly;
+    for (const auto& p : pts) poly.Add(p);
+    poly.Close();
+    return BRepBuilderAPI_MakeFace(poly.Wire(), true).Face();
+  };
+  BRepBuilderAPI_Sewing sew(1e-7);
+  sew.Add(planar({A0, B0, B1, A1}));  // bottom, y = 0
+  sew.Add(planar({A0, C0, C1, A1}));  // the side through A: planar (C stays on A's ray)
+  sew.Add(planar({A0, B0, C0}));      // end caps
+  sew.Add(planar({A1, B1, C1}));
+  sew.Add(BRepFill::Face(BRepBuilderAPI_MakeEdge(B0, C0).Edge(), BRepBuilderAPI_MakeEdge(B1, C1).Edge()));
+  sew.Perform();
+  TopExp_Explorer ex(sew.SewedShape(), TopAbs_SHELL);
+  if (!ex.More()) throw InputError("builtin flip_prism: the faces did not sew into a shell");
+  BRepBuilderAPI_MakeSolid solid(TopoDS::Shell(ex.Current()));
+  TopoDS_Solid out = solid.Solid();
+  BRepLib::OrientClosedSolid(out);
+  return out;
+}
+
 double get(const Values& v, const char* key) { return v.at(key); }
 
 }  // namespace
@@ -123,6 +163,11 @@ const std::vector<BuiltinModel>& builtin_models() {
       {"plate_boss", "plate with a rectangular boss on top",
        {{"lx", 10, "plate length along x"}, {"ly", 8, "plate length along y"}, {"thickness", 1, "plate thickness"},
         {"bx", 4, "boss length along x"}, {"by", 3, "boss length along y"}, {"bh", 1, "boss height"}}},
+      {"flip_prism", "elongated triangular prism whose section changes along z (paper Fig. 7)",
+       {{"width", 2, "bottom side of the section (along x)"}, {"length", 6, "length along z"},
+        {"a", 40, "section angle at the first bottom corner (degrees)"},
+        {"b0", 40, "section angle at the second bottom corner at z = 0 (degrees)"},
+        {"b1", 50, "that angle at z = length (degrees)"}}},
   };
   return models;
 }
@@ -152,6 +197,8 @@ TopoDS_Shape make_builtin(const std::string& name, const std::map<std::string, d
   if (name == "l_bracket") return l_bracket(get(v, "a"), get(v, "b"), get(v, "thickness"), get(v, "width"));
   if (name == "plate_boss")
     return plate_boss(get(v, "lx"), get(v, "ly"), get(v, "thickness"), get(v, "bx"), get(v, "by"), get(v, "bh"));
+  if (name == "flip_prism")
+    return flip_prism(get(v, "width"), get(v, "length"), get(v, "a"), get(v, "b0"), get(v, "b1"));
   throw InputError("built-in model '" + name + "' is listed but not implemented");
 }
 

@@ -98,6 +98,11 @@ std::vector<Vec3> trace_cross_field(const medial::MedialObject& mo, const medial
     const double d = ((pos(tri[0]) + pos(tri[1]) + pos(tri[2])) / 3 - start).norm();
     if (d < best) best = d, cur = t;
   }
+  // Steps of half the mean edge length, so that each lands within two rings of triangles.
+  double mean_edge = 0;
+  for (const auto& [e, ts] : edge_tris) mean_edge += (pos(e.first) - pos(e.second)).norm();
+  mean_edge /= std::max<std::size_t>(1, edge_tris.size());
+  step = std::min(step, 0.5 * mean_edge);
   std::vector<Vec3> line{start};
   Vec3 x = start;
   for (double length = 0; length < max_length; length += step) {
@@ -275,8 +280,9 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
               if (want != have || !field.surfaces[sid.index()].failure.empty()) continue;
               const Vec3 start = 0.5 * (pa.position + pb.position);
               const Vec3 tangent = pb.position - pa.position;
-              // Into the surface: across the edge, towards the bisector of the two touches.
-              const Vec3 bis = -(pb.touches[gb.a].vector.normalized() + pb.touches[gb.b].vector.normalized());
+              // Into the surface: it runs from the edge towards the corner between its two faces,
+              // along the bisector of their touching vectors.
+              const Vec3 bis = pb.touches[gb.a].vector.normalized() + pb.touches[gb.b].vector.normalized();
               Vec3 dir = bis - bis.dot(tangent.normalized()) * tangent.normalized();
               if (dir.norm() == 0) continue;
               SingularityLine line;

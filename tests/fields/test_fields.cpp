@@ -248,3 +248,40 @@ TEST(CrossField, SurfacesWithHolesAndFailures) {
   }
   EXPECT_TRUE(report.empty());
 }
+
+// Paper Fig. 7: along the flip prism's central medial edge the angle between the touching
+// vectors of the bottom and the twisted face passes 135° at mid-length (b = 45°). There the
+// frames flip: the positive Type-1 line carried by the edge (two angles under 45°: 140°, 140°,
+// 80° between the touching vectors) leaves it and enters the surface between those two faces.
+TEST(Singularities, FlipPrismLineEntersWhereTheFramesFlip) {
+  const auto& run = fields_run("builtin:flip_prism");
+  const auto& mo = run.medial.medial;
+  const auto& b = run.medial.boundary;
+  std::vector<const network::SingularityLine*> entering, carried;
+  for (const auto& l : run.singularities.lines) {
+    if (l.type != network::SingularityType::Type1) continue;
+    (l.surface.valid() ? entering : carried).push_back(&l);
+  }
+  ASSERT_EQ(entering.size(), 1u);
+  const auto& in = *entering[0];
+  EXPECT_TRUE(in.positive());
+  EXPECT_NEAR(in.polyline.front().z(), 3.0, 0.3);  // where b = 45°, halfway along
+  EXPECT_GT(in.polyline.size(), 3u);               // traced into the surface
+  // The surface lies between the bottom (the plane y = 0) and the twisted face.
+  const auto& s = mo.surfaces[in.surface.index()];
+  std::vector<geometry::SurfaceType> types;
+  for (int g : s.generators) {
+    ASSERT_EQ(mo.generators[g].kind, EntityKind::Face);
+    types.push_back(b.faces[mo.generators[g].members[0]].type);
+  }
+  std::sort(types.begin(), types.end());
+  EXPECT_EQ(types[0], geometry::SurfaceType::Plane);
+  EXPECT_NE(types[1], geometry::SurfaceType::Plane);
+  // The edge carries the positive line up to there, and nothing beyond.
+  ASSERT_EQ(carried.size(), 1u);
+  EXPECT_TRUE(carried[0]->positive());
+  EXPECT_EQ(carried[0]->edge, in.edge);
+  double zmax = 0;
+  for (const auto& p : carried[0]->polyline) zmax = std::max(zmax, p.z());
+  EXPECT_NEAR(zmax, 3.0, 0.3);
+}
