@@ -3,7 +3,7 @@
 # scripts/bootstrap.sh installs even that when run through bash.
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
-DEMO ?= builtin:box
+DEMO ?= builtin:short_prism:n=5
 
 .PHONY: all deps configure build demo test bench clean
 
@@ -19,7 +19,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/src/app/medialhex medial $(DEMO) -o out/demo
+	$(BUILD)/src/app/medialhex fields $(DEMO) -o out/demo
 	@echo "open out/demo/*.vtu in ParaView; report: out/demo/report.json"
 
 test: build

@@ -177,6 +177,14 @@ TEST(Cli, SameInputGivesSameFiles) {
     EXPECT_EQ(slurp(a / f), slurp(b / f)) << f;
   EXPECT_EQ(without_times(nlohmann::json::parse(slurp(a / "report.json"))),
             without_times(nlohmann::json::parse(slurp(b / "report.json"))));
+  // Stages 3–4 run on two threads; their files do not depend on the scheduling.
+  const fs::path c = fresh_dir("det_c"), d = fresh_dir("det_d");
+  ASSERT_EQ(run("fields builtin:half_disc -q -o " + c.string()).code, 0);
+  ASSERT_EQ(run("fields builtin:half_disc -q -o " + d.string()).code, 0);
+  for (const char* f : {"frames.vtu", "crosses.vtu", "singularity_lines.vtu", "singular_points.vtu"})
+    EXPECT_EQ(slurp(c / f), slurp(d / f)) << f;
+  EXPECT_EQ(without_times(nlohmann::json::parse(slurp(c / "report.json"))),
+            without_times(nlohmann::json::parse(slurp(d / "report.json"))));
 }
 
 TEST(Cli, UsageErrorsExitNonZero) {
