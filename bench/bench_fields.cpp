@@ -3,6 +3,8 @@
 // solve with its number of vertices (three sample spacings).
 #include <benchmark/benchmark.h>
 
+#include "bench_models.h"
+
 #include <map>
 #include <memory>
 
@@ -38,14 +40,7 @@ const Fixture& fixture(const std::string& input, double spacing = 0.02) {
   return f;
 }
 
-std::string input_of(int i) {
-  static const std::vector<std::string> inputs = {
-      "builtin:box", "builtin:l_bracket", "builtin:plate_holes",
-      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s01o_cube.step",
-      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s07o_notch.step",
-      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/i10o_simp.step"};
-  return inputs[i];
-}
+using bench::input_of;
 
 void BM_MedialStage(benchmark::State& state) {
   const Fixture& f = fixture(input_of(static_cast<int>(state.range(0))));

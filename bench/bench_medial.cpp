@@ -2,6 +2,8 @@
 // the same boundary samples (the bar: at most 2x), per model at default density.
 #include <benchmark/benchmark.h>
 
+#include "bench_models.h"
+
 #include <memory>
 
 #include "geometry/geometry.h"
@@ -33,14 +35,7 @@ const Fixture& fixture(const std::string& input) {
   return f;
 }
 
-std::string input_of(int i) {
-  static const std::vector<std::string> inputs = {
-      "builtin:box", "builtin:l_bracket", "builtin:plate_holes",
-      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s01o_cube.step",
-      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s07o_notch.step",
-      std::string(MEDIALHEX_MODELS_DIR) + "/hexme/i10o_simp.step"};
-  return inputs[i];
-}
+using bench::input_of;
 
 void BM_Delaunay(benchmark::State& state) {
   const Fixture& f = fixture(input_of(static_cast<int>(state.range(0))));
