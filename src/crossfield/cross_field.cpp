@@ -168,9 +168,19 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
     f.theta[i] = tangent_angle(f.normal[i], f.e1[i], axes.col((along + 1) % 3));
     f.fixed[i] = 1;
   }
-  bool any_fixed = false;
-  for (char c : f.fixed) any_fixed |= c != 0;
-  if (!any_fixed) f.fixed[0] = 1;  // no frame on the border: the field is defined up to a rotation
+  {
+    // A connected part with no determined frame on its border is defined up to a rotation: fix
+    // its first vertex at angle 0.
+    std::vector<int> comp(nv);
+    for (int i = 0; i < nv; ++i) comp[i] = i;
+    std::function<int(int)> find = [&](int i) { return comp[i] == i ? i : comp[i] = find(comp[i]); };
+    for (const auto& t : tris) comp[find(t[1])] = find(t[0]), comp[find(t[2])] = find(t[0]);
+    std::vector<char> has_fixed(nv, 0);
+    for (int i = 0; i < nv; ++i)
+      if (used[i] && f.fixed[i]) has_fixed[find(i)] = 1;
+    for (int i = 0; i < nv; ++i)
+      if (used[i] && !has_fixed[find(i)]) has_fixed[find(i)] = 1, f.fixed[i] = 1, f.theta[i] = 0;
+  }
 
   // Free unknowns: u_i = exp(4iθ_i) as (re, im); E = Σ w |u_j − r_ij u_i|², r_ij = exp(4iρ_ij).
   std::vector<int> slot(nv, -1);
@@ -253,13 +263,14 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
   std::map<std::pair<int, int>, int> third;  // directed edge -> the third vertex of its triangle
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) third[{t[k], t[(k + 1) % 3]}] = t[(k + 2) % 3];
-  std::set<std::pair<int, int>> border;
+  std::set<std::pair<int, int>> all_border;
   for (const auto& [e, n] : directed)
-    if (!directed.count({e.second, e.first})) border.insert(e);
+    if (!directed.count({e.second, e.first})) all_border.insert(e);
+  std::set<std::pair<int, int>> border = all_border;  // not yet walked
   auto next_border = [&](int u, int v) -> std::optional<int> {
     int w = third.at({u, v});  // the triangle of u -> v goes on with v -> w
     for (size_t guard = 0; guard <= tris.size(); ++guard) {
-      if (border.count({v, w})) return w;
+      if (all_border.count({v, w})) return w;
       const auto it = third.find({w, v});  // the triangle across v -> w, which has w -> v
       if (it == third.end()) return std::nullopt;
       w = it->second;
@@ -271,17 +282,23 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
     ++f.loops;
     std::vector<int> loop;
     const auto first = *border.begin();
-    int u = first.first, v = first.second;
     border.erase(first);
+    // Walk until back on the first edge (not merely its first vertex: the border may pass
+    // through that vertex more than once); `loop` holds each traversed edge's origin.
+    int u = first.first, v = first.second;
     loop.push_back(u);
-    while (v != first.first) {
+    for (;;) {
       const auto w = next_border(u, v);
       if (!w) {
         f.failure = "border does not close up at vertex " + std::to_string(v) + mesh_kind;
         return f;
       }
+      if (std::make_pair(v, *w) == first) break;
+      if (!border.erase({v, *w})) {
+        f.failure = "border walk repeats an edge at vertex " + std::to_string(v) + mesh_kind;
+        return f;
+      }
       loop.push_back(v);
-      border.erase({v, *w});
       u = v, v = *w;
     }
     const int m = static_cast<int>(loop.size());

@@ -313,8 +313,8 @@ Matrix3d rotation_from_sh(const SH9& a) {
       best_f = f;
       best = R;
     }
-    // a is within 0.14 (SH distance) of that frame, while distinct local maxima lie farther
-    // apart: no other start can do better.
+    // a is then within 0.14 (SH distance) of that frame, well inside the frame orbit's reach
+    // (about 0.4): the nearest frame is unique there, and no other start can do better.
     if (best_f > 0.99) break;
   }
   return best;

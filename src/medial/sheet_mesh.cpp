@@ -90,6 +90,42 @@ std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, cons
     if (foot) *foot = ct->foot;
     return r;
   }
+  if (gen.kind == EntityKind::Edge) {
+    // Along a straight piece p0 + s d of the edge, |(w + r m)⊥| = r with w = q − p0 and ⊥
+    // across d is a quadratic in r: exact for a straight edge, and the start of Newton's method
+    // on the chord nearest to q for a curved one (Newton from r = 0 fails next to the edge's end).
+    const auto& pl = model.edges[gen.members[0]].polyline;
+    if (pl.size() >= 2) {
+      size_t k = 0;
+      double best = 1e300;
+      for (size_t i = 0; i + 1 < pl.size(); ++i) {
+        const Vec3 e = pl[i + 1] - pl[i];
+        const double t = std::clamp((q - pl[i]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+        const double dist = (q - pl[i] - t * e).norm();
+        if (dist < best) best = dist, k = i;
+      }
+      const Vec3 p0 = pl[k], d = (pl[k + 1] - pl[k]).normalized();
+      bool straight = true;
+      for (const Vec3& p : pl) straight = straight && ((p - p0) - (p - p0).dot(d) * d).norm() < 1e-9 * model.diagonal;
+      const Vec3 w = q - p0, wp = w - w.dot(d) * d, mp = m - m.dot(d) * d;
+      const double a = mp.squaredNorm() - 1, b = 2 * wp.dot(mp), c0 = wp.squaredNorm();
+      double r = -1;
+      if (std::abs(a) < 1e-12) {
+        if (std::abs(b) > 1e-300) r = -c0 / b;
+      } else if (const double disc = b * b - 4 * a * c0; disc >= 0) {
+        const double s1 = (-b - std::sqrt(disc)) / (2 * a), s2 = (-b + std::sqrt(disc)) / (2 * a);
+        r = std::min(s1, s2) >= 0 ? std::min(s1, s2) : std::max(s1, s2);
+      }
+      if (straight) {
+        if (!(r >= 0)) return std::nullopt;
+        const auto ct = refiner.contact(g, q + r * m);  // strictly inside the edge
+        if (!ct || std::abs(ct->distance - r) > 1e-9 * model.diagonal) return std::nullopt;
+        if (foot) *foot = ct->foot;
+        return r;
+      }
+      if (r >= 0 && r0 <= 0) r0 = r;
+    }
+  }
   double r = std::max(r0, 0.0);
   for (int it = 0; it < 40; ++it) {
     const Vec3 c = q + r * m;

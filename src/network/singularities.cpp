@@ -85,6 +85,7 @@ std::vector<Vec3> trace_cross_field(const medial::MedialObject& mo, const medial
     const Vec3 n = (b - a).cross(c - a);
     const double area = n.squaredNorm();
     Eigen::Vector3d w;
+    if (!(area > 0)) return Eigen::Vector3d(-1e300, -1e300, -1e300);  // zero area: never contains x
     w[0] = (c - b).cross(x - b).dot(n) / area;
     w[1] = (a - c).cross(x - c).dot(n) / area;
     w[2] = 1 - w[0] - w[1];
@@ -103,6 +104,7 @@ std::vector<Vec3> trace_cross_field(const medial::MedialObject& mo, const medial
   for (const auto& [e, ts] : edge_tris) mean_edge += (pos(e.first) - pos(e.second)).norm();
   mean_edge /= std::max<std::size_t>(1, edge_tris.size());
   step = std::min(step, 0.5 * mean_edge);
+  if (!(step > 0)) return {start};
   std::vector<Vec3> line{start};
   Vec3 x = start;
   for (double length = 0; length < max_length; length += step) {
