@@ -18,10 +18,7 @@ using namespace mhx;
 
 namespace {
 
-struct Fixture {
-  geometry::Solid solid;
-  geometry::BoundaryModel model;
-  std::unique_ptr<geometry::ExactGeometry> exact;
+struct Fixture : bench::LoadedModel {
   medial::MedialObject medial;
 };
 
@@ -30,10 +27,8 @@ const Fixture& fixture(const std::string& input, double spacing = 0.02) {
   const auto key = std::make_pair(input, spacing);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  Fixture& f = cache[key];  // filled in place: ExactGeometry keeps a pointer to the model
-  f.solid = geometry::load_solid(input);
-  f.model = geometry::build_boundary_model(f.solid);
-  f.exact = std::make_unique<geometry::ExactGeometry>(f.solid, f.model);
+  Fixture& f = cache[key];
+  f.load(input);
   medial::MedialParams p;
   p.spacing = spacing;
   f.medial = medial::compute_medial_object(f.model, *f.exact, p);

@@ -14,10 +14,7 @@ using namespace mhx;
 
 namespace {
 
-struct Fixture {
-  geometry::Solid solid;
-  geometry::BoundaryModel model;
-  std::unique_ptr<geometry::ExactGeometry> exact;
+struct Fixture : bench::LoadedModel {
   std::vector<medial::detail::Sample> samples;  ///< at the spacing the medial stage settles on
 };
 
@@ -25,10 +22,8 @@ const Fixture& fixture(const std::string& input) {
   static std::map<std::string, Fixture> cache;
   auto it = cache.find(input);
   if (it != cache.end()) return it->second;
-  Fixture& f = cache[input];  // filled in place: ExactGeometry keeps a pointer to the model
-  f.solid = geometry::load_solid(input);
-  f.model = geometry::build_boundary_model(f.solid);
-  f.exact = std::make_unique<geometry::ExactGeometry>(f.solid, f.model);
+  Fixture& f = cache[input];
+  f.load(input);
   const auto mo = medial::compute_medial_object(f.model, *f.exact, {});
   const auto gens = medial::detail::make_generators(f.model);
   f.samples = medial::detail::sample_boundary(f.model, *f.exact, gens, mo.spacing, 1);

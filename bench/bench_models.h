@@ -1,7 +1,10 @@
 // The models every benchmark measures, by index (the same six in each, for side-by-side tables).
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "geometry/geometry.h"
 
 namespace mhx::bench {
 
@@ -14,5 +17,18 @@ inline std::string input_of(int i) {
       std::string(MEDIALHEX_MODELS_DIR) + "/hexme/i10o_simp.step"};
   return inputs[i];
 }
+
+/// A loaded solid with its boundary model and exact geometry. Fill it in place and do not
+/// move it afterwards: ExactGeometry keeps a pointer to the model.
+struct LoadedModel {
+  geometry::Solid solid;
+  geometry::BoundaryModel model;
+  std::unique_ptr<geometry::ExactGeometry> exact;
+  void load(const std::string& input) {
+    solid = geometry::load_solid(input);
+    model = geometry::build_boundary_model(solid);
+    exact = std::make_unique<geometry::ExactGeometry>(solid, model);
+  }
+};
 
 }  // namespace mhx::bench

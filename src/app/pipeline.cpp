@@ -1,6 +1,7 @@
 #include "app/pipeline.h"
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
@@ -85,18 +86,29 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
   return run;
 }
 
-nlohmann::json medial_command(const std::string& input, const std::string& outdir, const MedialOptions& options,
-                              const Context& ctx) {
-  MedialRun run = run_medial(input, options, ctx);
+namespace {
+
+/// Writes the files (`write(dir)`) and report.json into `outdir`, whole or not at all.
+template <class Write>
+void write_output(const std::string& outdir, const nlohmann::json& report, const Context& ctx, Write write) {
   try {
     io::OutputDir out(outdir);
     ctx.report("write", 0);
-    io::write_medial_files(out.file(""), run.boundary, run.medial);
-    std::ofstream(out.file("report.json")) << run.report.dump(2) << "\n";
+    write(out.file(""));
+    std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
     out.commit();
   } catch (const std::runtime_error& e) {
     throw StageError("output", e.what());
   }
+}
+
+}  // namespace
+
+nlohmann::json medial_command(const std::string& input, const std::string& outdir, const MedialOptions& options,
+                              const Context& ctx) {
+  const MedialRun run = run_medial(input, options, ctx);
+  write_output(outdir, run.report, ctx,
+               [&](const std::filesystem::path& dir) { io::write_medial_files(dir, run.boundary, run.medial); });
   return run.report;
 }
 
@@ -159,16 +171,10 @@ FieldsRun run_fields(const std::string& input, const FieldsOptions& options, con
 nlohmann::json fields_command(const std::string& input, const std::string& outdir, const FieldsOptions& options,
                               const Context& ctx) {
   FieldsRun run = run_fields(input, options, ctx);
-  try {
-    io::OutputDir out(outdir);
-    ctx.report("write", 0);
-    io::write_medial_files(out.file(""), run.medial.boundary, run.medial.medial);
-    io::write_fields_files(out.file(""), run.medial.medial, run.frames, run.crossfield, run.singularities);
-    std::ofstream(out.file("report.json")) << run.report().dump(2) << "\n";
-    out.commit();
-  } catch (const std::runtime_error& e) {
-    throw StageError("output", e.what());
-  }
+  write_output(outdir, run.report(), ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.medial.boundary, run.medial.medial);
+    io::write_fields_files(dir, run.medial.medial, run.frames, run.crossfield, run.singularities);
+  });
   return run.report();
 }
 
