@@ -70,6 +70,9 @@ class FaceClassifier {
     return c->build(loops, on_tol, pad) ? c : nullptr;
   }
 
+  /// The wires as closed polygons (chord start points), in (u, v).
+  const std::vector<std::vector<gp_Pnt2d>>& polygons() const { return polygons_; }
+
   State classify(double u, double v) const {
     wrap(u, range_[0], range_[1], u_period_);
     wrap(v, range_[2], range_[3], v_period_);
@@ -131,6 +134,10 @@ class FaceClassifier {
 
   bool build(const std::vector<std::vector<Segment>>& loops, double on_tol, double pad) {
     on_tol_ = on_tol;
+    for (const auto& l : loops) {
+      polygons_.emplace_back();
+      for (const auto& sg : l) polygons_.back().push_back(sg.a);
+    }
     for (const auto& l : loops) segments_.insert(segments_.end(), l.begin(), l.end());
     if (segments_.empty()) return false;
     u0_ = v0_ = 1e300;
@@ -180,6 +187,7 @@ class FaceClassifier {
   }
 
   std::vector<Segment> segments_;
+  std::vector<std::vector<gp_Pnt2d>> polygons_;
   std::vector<int> row_, row_begin_;    ///< chords per grid row (v band), CSR
   std::vector<int> near_, near_begin_;  ///< chords near each cell, CSR
   std::vector<char> state_;             ///< In / Out for cells no chord comes near, else Unknown
@@ -464,6 +472,52 @@ Vec3 ExactGeometry::face_normal(FaceId f, const Vec3& p) const {
   q.normals->Normal(u, v, tmp, n);
   const double len = n.Magnitude();
   return len > 0 ? Vec3(n.X() / len, n.Y() / len, n.Z() / len) : Vec3::Zero();
+}
+
+ExactGeometry::FaceChart ExactGeometry::face_chart(FaceId f) const {
+  const FaceQuery& q = impl_->faces[f.index()];
+  FaceChart c;
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(q.face, u0, u1, v0, v1);
+  gp_Pnt mid;
+  gp_Vec su, sv;
+  q.surface->D1(0.5 * (u0 + u1), 0.5 * (v0 + v1), mid, su, sv);
+  if (!(su.Magnitude() > 0) || !(sv.Magnitude() > 0) || !q.fast) return c;
+  c.su = su.Magnitude(), c.sv = sv.Magnitude();
+  gp_Pnt tmp;
+  gp_Vec n;
+  q.normals->Normal(0.5 * (u0 + u1), 0.5 * (v0 + v1), tmp, n);
+  c.reversed = su.Crossed(sv).Dot(n) < 0;
+  for (const auto& poly : q.fast->polygons()) {
+    c.wires.emplace_back();
+    for (const auto& p : poly) c.wires.back().emplace_back(p.X() * c.su, p.Y() * c.sv);
+  }
+  return c;
+}
+
+Vec3 ExactGeometry::chart_point(FaceId f, const FaceChart& c, const Eigen::Vector2d& q) const {
+  return vec(impl_->faces[f.index()].surface->Value(q.x() / c.su, q.y() / c.sv));
+}
+
+Vec3 ExactGeometry::chart_normal(FaceId f, const FaceChart& c, const Eigen::Vector2d& q) const {
+  gp_Pnt tmp;
+  gp_Vec n;
+  impl_->faces[f.index()].normals->Normal(q.x() / c.su, q.y() / c.sv, tmp, n);
+  const double len = n.Magnitude();
+  return len > 0 ? Vec3(n.X() / len, n.Y() / len, n.Z() / len) : Vec3::Zero();
+}
+
+std::optional<Eigen::Vector2d> ExactGeometry::chart_coordinates(FaceId f, const FaceChart& c, const Vec3& p) const {
+  const FaceQuery& q = impl_->faces[f.index()];
+  double u, v;
+  if (q.plane) {
+    ElSLib::Parameters(q.pln, pnt(p), u, v);
+  } else {
+    q.projector->Perform(pnt(p));
+    if (q.projector->NbPoints() == 0) return std::nullopt;
+    q.projector->LowerDistanceParameters(u, v);
+  }
+  return Eigen::Vector2d(u * c.su, v * c.sv);
 }
 
 double ExactGeometry::distance_to_boundary(const Vec3& p) const {

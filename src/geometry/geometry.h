@@ -78,6 +78,21 @@ class ExactGeometry {
   std::optional<Foot> project_to_edge(EdgeId e, const Vec3& p) const;
   /// Outward unit normal of face f at (the projection of) point p on it.
   Vec3 face_normal(FaceId f, const Vec3& p) const;
+
+  /// \brief A chart of face f: (u, v) scaled by the surface's speeds at the face's middle, so
+  /// that lengths in it are roughly model lengths. Empty `wires` when the face has none usable.
+  struct FaceChart {
+    double su = 1, sv = 1;       ///< scale of u and v
+    bool reversed = false;       ///< S_u × S_v points inwards (the face is reversed)
+    std::vector<std::vector<Eigen::Vector2d>> wires;  ///< closed polygons in scaled (u, v)
+  };
+  FaceChart face_chart(FaceId f) const;
+  /// The point of face f's surface at scaled chart coordinates q.
+  Vec3 chart_point(FaceId f, const FaceChart& c, const Eigen::Vector2d& q) const;
+  /// Outward unit normal of face f's surface at scaled chart coordinates q.
+  Vec3 chart_normal(FaceId f, const FaceChart& c, const Eigen::Vector2d& q) const;
+  /// Scaled chart coordinates of the projection of p onto face f's surface (nullopt if none).
+  std::optional<Eigen::Vector2d> chart_coordinates(FaceId f, const FaceChart& c, const Vec3& p) const;
   /// Distance from p to the whole boundary, by OpenCASCADE's BRepExtrema (slow, exact).
   double distance_to_boundary(const Vec3& p) const;
   /// The same distance from exact projections onto every face, edge and vertex (critical

@@ -75,6 +75,7 @@ class Refiner {
   Refined ball_at(const Vec3& c) const;
   const GeneratorSet& generators() const { return gens_; }
   const geometry::BoundaryModel& model() const { return model_; }
+  const geometry::ExactGeometry& exact() const { return exact_; }
 
  private:
   const geometry::BoundaryModel& model_;

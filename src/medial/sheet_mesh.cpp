@@ -34,6 +34,36 @@ Plane plane_of(const geometry::BoundaryFace& f) {
   return P;
 }
 
+/// Where face A's footprint map lives: a plane's own axes, or a curved face's scaled (u, v).
+/// Curved charts evaluate through an ExactGeometry (one per worker thread).
+struct Chart {
+  bool planar = true;
+  Plane P;
+  FaceId face;
+  geometry::ExactGeometry::FaceChart fc;
+  Vec3 to3d(const geometry::ExactGeometry& ex, const Eigen::Vector2d& q) const {
+    return planar ? P.to3d(q) : ex.chart_point(face, fc, q);
+  }
+  /// Unit normal into the solid.
+  Vec3 inward(const geometry::ExactGeometry& ex, const Eigen::Vector2d& q) const {
+    return planar ? Vec3(-P.n) : Vec3(-ex.chart_normal(face, fc, q));
+  }
+  std::optional<Eigen::Vector2d> to2d(const geometry::ExactGeometry& ex, const Vec3& p) const {
+    if (planar) return P.to2d(p);
+    return ex.chart_coordinates(face, fc, p);
+  }
+  /// Counter-clockwise in the chart is clockwise seen from outside.
+  bool reversed() const { return !planar && fc.reversed; }
+};
+
+/// Which generator meshes the sheet between two: a planar face before a curved one, a face
+/// before an edge or a vertex, then the lower index.
+std::pair<int, int> mesh_priority(const MedialObject& mo, const geometry::BoundaryModel& model, int g) {
+  const Generator& gen = mo.generators[g];
+  if (gen.kind != EntityKind::Face) return {2, g};
+  return {model.faces[gen.members[0]].type == geometry::SurfaceType::Plane ? 0 : 1, g};
+}
+
 /// The face's boundary wires as closed 2D polylines, chained from its edges' polylines.
 std::vector<std::vector<Eigen::Vector2d>> face_loops(const geometry::BoundaryModel& model, int f, const Plane& P) {
   std::vector<int> edges;
@@ -153,11 +183,12 @@ struct Growth {
 class FootprintMap {
  public:
   FootprintMap(const MedialObject& mo, const geometry::BoundaryModel& model, const Refiner& refiner, int ga,
-               const Plane& P)
-      : mo_(mo), model_(model), refiner_(refiner), ga_(ga), P_(P) {}
+               const Chart& chart)
+      : mo_(mo), model_(model), refiner_(refiner), ga_(ga), chart_(chart) {}
 
   Growth grow(const Eigen::Vector2d& q2) const {
-    const Vec3 q = P_.to3d(q2), m = -P_.n;
+    const Vec3 q = chart_.to3d(refiner_.exact(), q2), m = chart_.inward(refiner_.exact(), q2);
+    if (m.norm() == 0) return {};
     Growth best;
     best.r = std::numeric_limits<double>::infinity();
     // Nearest generators first; a ball of radius r tangent at q stays within 2r of q.
@@ -184,7 +215,7 @@ class FootprintMap {
   const geometry::BoundaryModel& model_;
   const Refiner& refiner_;
   int ga_;
-  Plane P_;
+  const Chart& chart_;
 };
 
 }  // namespace
@@ -201,25 +232,31 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
   for (size_t ga = 0; ga < mo.generators.size(); ++ga) {
     ctx.report("medial: re-meshing sheets", static_cast<double>(ga) / mo.generators.size());
     const Generator& gen = mo.generators[ga];
-    if (gen.kind != EntityKind::Face || model.faces[gen.members[0]].type != geometry::SurfaceType::Plane) continue;
+    if (gen.kind != EntityKind::Face) continue;
     const int fa = gen.members[0];
-    // Only if some sheet of A still needs a mesh from this face.
+    // Only if this face is the one to mesh some sheet of it (see mesh_priority).
+    const auto mine = mesh_priority(mo, model, static_cast<int>(ga));
     bool wanted = false;
     for (const auto& [pair, list] : by_pair) {
       const int other = pair.first == static_cast<int>(ga) ? pair.second : pair.second == static_cast<int>(ga) ? pair.first : -1;
-      if (other < 0) continue;
-      const bool other_planar_first = mo.generators[other].kind == EntityKind::Face &&
-                                      model.faces[mo.generators[other].members[0]].type == geometry::SurfaceType::Plane &&
-                                      other < static_cast<int>(ga);
-      wanted = wanted || !other_planar_first;
+      wanted = wanted || (other >= 0 && mine < mesh_priority(mo, model, other));
     }
     if (!wanted) continue;
-    const Plane P = plane_of(model.faces[fa]);
-    const auto loops = face_loops(model, fa, P);
+    Chart chart;
+    chart.face = FaceId(fa);
+    chart.planar = model.faces[fa].type == geometry::SurfaceType::Plane;
+    std::vector<std::vector<Eigen::Vector2d>> loops;
+    if (chart.planar) {
+      chart.P = plane_of(model.faces[fa]);
+      loops = face_loops(model, fa, chart.P);
+    } else {
+      chart.fc = refiners.front()->exact().face_chart(FaceId(fa));
+      loops = chart.fc.wires;
+    }
     Mesh2d m;
     if (loops.empty() || !triangulate_loops_2d(loops, h, m)) continue;
     std::vector<FootprintMap> maps;
-    for (const Refiner* r : refiners) maps.emplace_back(mo, model, *r, static_cast<int>(ga), P);
+    for (const Refiner* r : refiners) maps.emplace_back(mo, model, *r, static_cast<int>(ga), chart);
 
     // Label every vertex (in parallel); cut every edge whose ends differ.
     std::vector<Growth> vg(m.points.size());
@@ -230,13 +267,12 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
     };
     // Every mesh edge whose ends carry two labels is cut where the label switches, by bisection
     // (between two labels only their two radii matter: the smaller one wins); in parallel.
-    const Vec3 dir = -P.n;
     auto bisect = [&](const Refiner& rf, int i, int j) {
       Eigen::Vector2d a = m.points[i], b = m.points[j];
       const int la = vg[i].label, lb = vg[j].label;
       for (int k = 0; k < 24; ++k) {
         const Eigen::Vector2d mid = 0.5 * (a + b);
-        const Vec3 q = P.to3d(mid);
+        const Vec3 q = chart.to3d(rf.exact(), mid), dir = chart.inward(rf.exact(), mid);
         const auto ra = grow_to(rf, la, q, dir, vg[i].r);
         const auto rb = grow_to(rf, lb, q, dir, vg[j].r);
         (ra && (!rb || *ra <= *rb) ? a : b) = mid;
@@ -300,7 +336,9 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       }
       for (size_t v = 0; v < m.points.size(); ++v)
         if (moved[v])
-          if (const auto r = grow_to(*refiners.front(), vg[v].label, P.to3d(m.points[v]), dir, vg[v].r)) vg[v].r = *r;
+          if (const auto r = grow_to(*refiners.front(), vg[v].label, chart.to3d(refiners.front()->exact(), m.points[v]),
+                                     chart.inward(refiners.front()->exact(), m.points[v]), vg[v].r))
+            vg[v].r = *r;
       compute_cuts(edges_to_cut(&moved));
     }
     auto cut = [&](int i, int j) -> const Cut& { return cuts.at(std::make_pair(std::min(i, j), std::max(i, j))); };
@@ -327,9 +365,10 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
           bool all = true;
           for (int lab : l) all = all && std::binary_search(mv.generators.begin(), mv.generators.end(), lab);
           if (!all) continue;
-          const Eigen::Vector2d f = P.to2d(mo.points[mv.point].position);
-          const double d = (f - centre).norm();
-          if (d < best && d < 2 * h) best = d, centre = f;
+          const auto f = chart.to2d(refiners.front()->exact(), mo.points[mv.point].position);
+          if (!f) continue;
+          const double d = (*f - centre).norm();
+          if (d < best && d < 2 * h) best = d, centre = *f;
         }
         pieces[l[0]].push_back({m.points[v[0]], c01, centre, c20});
         pieces[l[1]].push_back({m.points[v[1]], c12, centre, c01});
@@ -349,13 +388,12 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       const std::pair<int, int> pair{std::min<int>(static_cast<int>(ga), label), std::max<int>(static_cast<int>(ga), label)};
       auto known = by_pair.find(pair);
       if (known == by_pair.end()) continue;  // only sheets the Voronoi analysis confirmed
-      const bool other_planar = mo.generators[label].kind == EntityKind::Face &&
-                                model.faces[mo.generators[label].members[0]].type == geometry::SurfaceType::Plane;
-      if (other_planar && label < static_cast<int>(ga)) continue;  // meshed from the other face
+      if (mesh_priority(mo, model, label) < mine) continue;  // meshed from the other face
       // Assemble: weld equal 2D points, fan-split polygons, lift every vertex exactly.
       MedialSurface s;
       s.generators = {pair.first, pair.second};
-      const bool flip = pair.first == static_cast<int>(ga);  // orient from generators[0] towards [1]
+      // Orient from generators[0] towards [1].
+      const bool flip = (pair.first == static_cast<int>(ga)) != chart.reversed();
       std::map<std::pair<double, double>, int> index;
       std::vector<Eigen::Vector2d> pts;
       auto id_of = [&](const Eigen::Vector2d& q) {
@@ -377,7 +415,7 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       valid.assign(pts.size(), 0);
       parallel_for(pts.size(), refiners.size(), [&](size_t w, size_t n) {
         const Refiner& rf = *refiners[w];
-        const Vec3 q = P.to3d(pts[n]), dir = -P.n;
+        const Vec3 q = chart.to3d(rf.exact(), pts[n]), dir = chart.inward(rf.exact(), pts[n]);
         const auto r = grow_to(rf, label, q, dir, 0.0);
         MedialPoint mp;
         bool good = r.has_value();
