@@ -457,16 +457,26 @@ std::optional<Foot> ExactGeometry::project_to_edge(EdgeId e, const Vec3& p) cons
   return best;
 }
 
-Vec3 ExactGeometry::face_normal(FaceId f, const Vec3& p) const {
-  const FaceQuery& q = impl_->faces[f.index()];
+namespace {
+/// (u, v) of the projection of p onto the face's surface (the nearest one); nullopt if none.
+std::optional<std::pair<double, double>> surface_parameters(const FaceQuery& q, const Vec3& p) {
   double u, v;
   if (q.plane) {
     ElSLib::Parameters(q.pln, pnt(p), u, v);
   } else {
     q.projector->Perform(pnt(p));
-    if (q.projector->NbPoints() == 0) return Vec3::Zero();
+    if (q.projector->NbPoints() == 0) return std::nullopt;
     q.projector->LowerDistanceParameters(u, v);
   }
+  return std::make_pair(u, v);
+}
+}  // namespace
+
+Vec3 ExactGeometry::face_normal(FaceId f, const Vec3& p) const {
+  const FaceQuery& q = impl_->faces[f.index()];
+  const auto uv = surface_parameters(q, p);
+  if (!uv) return Vec3::Zero();
+  const auto [u, v] = *uv;
   gp_Pnt tmp;
   gp_Vec n;
   q.normals->Normal(u, v, tmp, n);
@@ -508,16 +518,9 @@ Vec3 ExactGeometry::chart_normal(FaceId f, const FaceChart& c, const Eigen::Vect
 }
 
 std::optional<Eigen::Vector2d> ExactGeometry::chart_coordinates(FaceId f, const FaceChart& c, const Vec3& p) const {
-  const FaceQuery& q = impl_->faces[f.index()];
-  double u, v;
-  if (q.plane) {
-    ElSLib::Parameters(q.pln, pnt(p), u, v);
-  } else {
-    q.projector->Perform(pnt(p));
-    if (q.projector->NbPoints() == 0) return std::nullopt;
-    q.projector->LowerDistanceParameters(u, v);
-  }
-  return Eigen::Vector2d(u * c.su, v * c.sv);
+  const auto uv = surface_parameters(impl_->faces[f.index()], p);
+  if (!uv) return std::nullopt;
+  return Eigen::Vector2d(uv->first * c.su, uv->second * c.sv);
 }
 
 double ExactGeometry::distance_to_boundary(const Vec3& p) const {
