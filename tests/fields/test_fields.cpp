@@ -237,16 +237,36 @@ TEST(CrossField, SurfacesWithHolesAndFailures) {
     holes += f.loops > 1;
   }
   EXPECT_GT(holes, 0);
-  const auto& report = run.medial.report["crossfield"]["failed_surfaces"];
-  const auto& lb = fields_run("builtin:l_bracket");
-  int failed = 0;
-  for (const auto& f : lb.crossfield.surfaces) failed += !f.failure.empty();
-  EXPECT_EQ(static_cast<int>(lb.medial.report["crossfield"]["failed_surfaces"].size()), failed);
-  for (const auto& f : lb.medial.report["crossfield"]["failed_surfaces"]) {
-    EXPECT_TRUE(f.contains("surface"));
-    EXPECT_FALSE(f["reason"].get<std::string>().empty());
+  EXPECT_TRUE(run.medial.report["crossfield"]["failed_surfaces"].empty());
+  // The report lists exactly the surfaces without a field, each with its id and a reason
+  // (the plate with a boss has one, between two concave edges).
+  const auto& pb = fields_run("builtin:plate_boss");
+  const auto& listed = pb.medial.report["crossfield"]["failed_surfaces"];
+  std::vector<int> failed;
+  for (size_t s = 0; s < pb.crossfield.surfaces.size(); ++s)
+    if (!pb.crossfield.surfaces[s].failure.empty()) failed.push_back(static_cast<int>(s));
+  ASSERT_EQ(listed.size(), failed.size());
+  for (size_t k = 0; k < failed.size(); ++k) {
+    EXPECT_EQ(listed[k]["surface"].get<int>(), failed[k]);
+    EXPECT_EQ(listed[k]["reason"].get<std::string>(), pb.crossfield.surfaces[failed[k]].failure);
   }
-  EXPECT_TRUE(report.empty());
+  // A mesh that is not an oriented manifold (an edge used twice the same way) is refused with
+  // a reason, not solved on.
+  medial::MedialObject mo;
+  for (const Eigen::Vector3d& x : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
+                                   Eigen::Vector3d(0, -1, 0.5)}) {
+    medial::MedialPoint p;
+    p.position = x;
+    mo.points.push_back(p);
+  }
+  medial::MedialSurface bad;
+  bad.points = {0, 1, 2, 3};
+  bad.triangles = {{0, 1, 2}, {0, 1, 3}};
+  mo.surfaces.push_back(bad);
+  frames::FrameSet fs;
+  fs.frame_of_point.assign(mo.points.size(), -1);
+  const auto f = crossfield::compute_surface_cross_field(mo, MedialSurfaceId(0), fs);
+  EXPECT_NE(f.failure.find("not an oriented manifold"), std::string::npos) << f.failure;
 }
 
 // Paper Fig. 7: along the flip prism's central medial edge the angle between the touching
