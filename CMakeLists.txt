@@ -27,6 +27,7 @@ add_subdirectory(src/medial)
 add_subdirectory(src/frames)
 add_subdirectory(src/crossfield)
 add_subdirectory(src/network)
+add_subdirectory(src/partition)
 add_subdirectory(src/io)
 add_subdirectory(src/app)
 

@@ -75,6 +75,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fields->add_flag("-q,--quiet", quiet, "no progress output");
 
+  mhx::app::NetworkOptions network_opts;
+  auto* network = app.add_subcommand(
+      "network", "stages 1-6: up to the line network, boundary lines and partition surfaces");
+  network->add_option("input", input, "STEP/IGES/BREP file or builtin:NAME[:k=v,...]")->required();
+  network->add_option("-o,--output", outdir, "output folder (replaced whole at the end)")->required();
+  network->add_option("--spacing", network_opts.fields.medial.medial.spacing, "boundary sample spacing / diagonal")
+      ->check(CLI::Range(1e-4, 0.5))
+      ->capture_default_str();
+  network->add_option("--seed", network_opts.fields.medial.medial.seed, "sampling seed")->capture_default_str();
+  network->add_option("--check-stride", network_opts.fields.medial.check_stride, "check every n-th medial point exactly")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  network->add_option("--join", network_opts.network.join_distance, "join streamlines closer than this x radius")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  network->add_flag("-q,--quiet", quiet, "no progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -102,6 +119,18 @@ int main(int argc, char** argv) {
       std::cout << "singularities: " << sg["positive"] << " positive, " << sg["negative"] << " negative ("
                 << sg["type1"] << " Type-1, " << sg["type2"] << " Type-2); cross-field index defect "
                 << report["crossfield"]["index_defect"] << " -> " << outdir << "\n";
+      return 0;
+    }
+    if (*network) {
+      const auto ctx = make_context(quiet);
+      const auto report = mhx::app::network_command(input, outdir, network_opts, ctx);
+      const auto& n = report["network"];
+      const auto& p = report["partition"];
+      std::cout << "line network: " << report["singularities"]["positive"] << " positive, "
+                << report["singularities"]["negative"] << " negative singularities; " << n["streamlines"]
+                << " streamline pieces (" << n["dangling"] << " dangling); " << p["surfaces"]
+                << " partition surfaces, boundary gap " << p["max_boundary_gap"] << " of the diagonal -> " << outdir
+                << "\n";
       return 0;
     }
   } catch (const mhx::InputError& e) {

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "io/fields_io.h"
 #include "io/medial_io.h"
+#include "io/network_io.h"
 #include "io/output_dir.h"
 #include "medial/validate.h"
 
@@ -174,6 +175,56 @@ nlohmann::json fields_command(const std::string& input, const std::string& outdi
   write_output(outdir, run.report(), ctx, [&](const std::filesystem::path& dir) {
     io::write_medial_files(dir, run.medial.boundary, run.medial.medial);
     io::write_fields_files(dir, run.medial.medial, run.frames, run.crossfield, run.singularities);
+  });
+  return run.report();
+}
+
+NetworkRun run_network(const std::string& input, const NetworkOptions& options, const Context& ctx) {
+  NetworkRun run;
+  run.fields = run_fields(input, options.fields, ctx);
+  const auto& mo = run.fields.medial.medial;
+  const auto& b = run.fields.medial.boundary;
+  nlohmann::json& r = run.report();
+  geometry::ExactGeometry exact(run.fields.medial.solid, b);
+
+  Stopwatch t_net;
+  ctx.report("streamlines", 0);
+  run.network = network::trace_network(mo, run.fields.crossfield, run.fields.singularities, b, exact, options.network);
+  r["time"]["network_s"] = t_net.seconds();
+  const auto& net = run.network;
+  nlohmann::json ends = nlohmann::json::object();
+  int roots = 0;
+  for (const auto& s : net.streamlines) {
+    ends[network::to_string(s.end)] = ends.value(network::to_string(s.end), 0) + 1;
+    roots += s.parent < 0;
+  }
+  r["network"] = {{"streamlines", net.streamlines.size()},
+                  {"roots", roots},
+                  {"dangling", net.dangling},
+                  {"fallback_seeds", net.fallback_seeds},
+                  {"ends", ends}};
+
+  Stopwatch t_part;
+  ctx.report("partition", 0);
+  run.partition = partition::build_partition(mo, run.fields.singularities, net, b, exact);
+  r["time"]["partition_s"] = t_part.seconds();
+  int surfaces = 0;
+  for (const auto& ps : run.partition.surfaces) surfaces += !ps.triangles.empty();
+  r["partition"] = {{"surfaces", surfaces},
+                    {"boundary_lines", run.partition.boundary_lines.size()},
+                    {"max_boundary_gap", run.partition.max_boundary_gap},
+                    {"missing_feet", run.partition.missing_feet}};
+  return run;
+}
+
+nlohmann::json network_command(const std::string& input, const std::string& outdir, const NetworkOptions& options,
+                               const Context& ctx) {
+  NetworkRun run = run_network(input, options, ctx);
+  const auto& f = run.fields;
+  write_output(outdir, run.report(), ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, f.medial.boundary, f.medial.medial);
+    io::write_fields_files(dir, f.medial.medial, f.frames, f.crossfield, f.singularities);
+    io::write_network_files(dir, f.singularities, run.network, run.partition);
   });
   return run.report();
 }

@@ -11,6 +11,8 @@
 #include "crossfield/cross_field.h"
 #include "frames/medial_frames.h"
 #include "network/singularities.h"
+#include "network/streamlines.h"
+#include "partition/partition.h"
 
 namespace mhx::app {
 
@@ -57,5 +59,25 @@ FieldsRun run_fields(const std::string& input, const FieldsOptions& options, con
 /// \brief Stages 1–4, then writes the stage 1–2 files, the field files and report.json.
 nlohmann::json fields_command(const std::string& input, const std::string& outdir, const FieldsOptions& options,
                               const Context& ctx);
+
+/// Everything stages 1–6 produced.
+struct NetworkRun {
+  FieldsRun fields;
+  network::LineNetwork network;
+  partition::Partition partition;
+  nlohmann::json& report() { return fields.report(); }
+};
+
+struct NetworkOptions {
+  FieldsOptions fields;
+  network::NetworkParams network;
+};
+
+/// \brief Stages 1–6: up to the line network, boundary lines and partition surfaces.
+NetworkRun run_network(const std::string& input, const NetworkOptions& options, const Context& ctx);
+
+/// \brief Stages 1–6, then writes every stage's files and report.json.
+nlohmann::json network_command(const std::string& input, const std::string& outdir, const NetworkOptions& options,
+                               const Context& ctx);
 
 }  // namespace mhx::app

@@ -496,6 +496,31 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
     return std::tie(a.generators[0], a.generators[1], a.area) < std::tie(b.generators[0], b.generators[1], b.area);
   });
   mo.surfaces = std::move(surfaces);
+  // A seam borders a sheet when the sheet's two generators are among the seam's and the
+  // sheet comes within two spacings of it. Shared points alone miss some links: a re-meshed
+  // sheet has its own points, and a fan sheet may touch a seam only between its points.
+  // A point shared with a seam whose generators do not include the sheet's (at a junction)
+  // is no link.
+  for (auto& s : mo.surfaces) {
+    std::set<MedialEdgeId> linked;
+    for (size_t e = 0; e < mo.edges.size(); ++e) {
+      const auto& g = mo.edges[e].generators;
+      if (!std::binary_search(g.begin(), g.end(), s.generators[0]) ||
+          !std::binary_search(g.begin(), g.end(), s.generators[1]))
+        continue;
+      if (std::find(s.edges.begin(), s.edges.end(), MedialEdgeId(static_cast<int>(e))) != s.edges.end()) {
+        linked.insert(MedialEdgeId(static_cast<int>(e)));
+        continue;
+      }
+      const auto& pl = mo.edges[e].polyline;
+      const size_t stride = std::max<size_t>(1, pl.size() / 16);
+      double nearest = 1e300;
+      for (size_t k = 0; k < pl.size(); k += stride)
+        for (int p : s.points) nearest = std::min(nearest, (mo.points[p].position - mo.points[pl[k]].position).squaredNorm());
+      if (nearest <= 4 * mo.spacing * mo.spacing) linked.insert(MedialEdgeId(static_cast<int>(e)));
+    }
+    s.edges.assign(linked.begin(), linked.end());
+  }
   for (auto& e : mo.edges) e.surfaces.clear();
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
     for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));

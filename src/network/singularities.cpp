@@ -3,6 +3,7 @@
 #include "network/singularities.h"
 
 #include "frames/medial_frames.h"
+#include "network/lookup.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -43,26 +44,6 @@ double twist(const Eigen::Matrix3d& from, const Eigen::Matrix3d& to, const Vec3&
   }
   const Eigen::AngleAxisd aa(best);
   return aa.angle() * aa.axis().dot(tau);
-}
-
-/// Generator index of a boundary entity (faces through their generator's members).
-std::map<std::pair<int, int>, int> generator_of_entity(const medial::MedialObject& mo) {
-  std::map<std::pair<int, int>, int> out;
-  for (size_t g = 0; g < mo.generators.size(); ++g)
-    for (int m : mo.generators[g].members) out[{static_cast<int>(mo.generators[g].kind), m}] = static_cast<int>(g);
-  return out;
-}
-
-/// Nearest foot of p on the faces of generator g (nullopt if none projects inside).
-std::optional<Vec3> foot_on_generator(const medial::Generator& g, const geometry::ExactGeometry& exact,
-                                      const Vec3& p) {
-  std::optional<geometry::Foot> best;
-  for (int f : g.members) {
-    const auto foot = exact.project_to_face(FaceId(f), p);
-    if (foot && (!best || foot->distance < best->distance)) best = foot;
-  }
-  if (!best) return std::nullopt;
-  return best->point;
 }
 
 /// Walks along the cross field of one surface from a start point, choosing at each step the

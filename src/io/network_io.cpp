@@ -1,0 +1,71 @@
+#include "io/network_io.h"
+
+namespace mhx::io {
+
+namespace {
+std::vector<std::int64_t> append_polyline(Grid& g, const std::vector<Eigen::Vector3d>& pts) {
+  std::vector<std::int64_t> nodes;
+  for (const auto& p : pts) nodes.push_back(static_cast<std::int64_t>(g.points.size())), g.points.push_back(p);
+  return nodes;
+}
+}  // namespace
+
+Grid network_grid(const network::Singularities& sing, const network::LineNetwork& net) {
+  Grid g;
+  for (const char* name : {"kind", "type", "sign", "surface_id", "end", "partition"}) g.cell_data.push_back({name, 1, {}, true});
+  auto data = [&](std::initializer_list<double> v) {
+    int k = 0;
+    for (double x : v) g.cell_data[k++].values.push_back(x);
+  };
+  for (const auto& l : sing.lines) {
+    if (l.polyline.size() < 2) continue;
+    g.add_cell(VtkCell::PolyLine, append_polyline(g, l.polyline));
+    data({0, static_cast<double>(l.type), l.positive() ? 1.0 : -1.0, static_cast<double>(l.surface.value), -1, -1});
+  }
+  for (const auto& s : net.streamlines) {
+    if (s.polyline.size() < 2) continue;
+    const bool positive = s.singularity >= 0 && sing.lines[s.singularity].positive();
+    g.add_cell(VtkCell::PolyLine, append_polyline(g, s.polyline));
+    data({1, 0, positive ? 1.0 : -1.0, static_cast<double>(s.surface.value), static_cast<double>(s.end),
+          static_cast<double>(s.partition)});
+  }
+  return g;
+}
+
+Grid boundary_lines_grid(const partition::Partition& part) {
+  Grid g;
+  for (const char* name : {"partition", "generator", "streamline", "singularity"}) g.cell_data.push_back({name, 1, {}, true});
+  for (const auto& bl : part.boundary_lines) {
+    g.add_cell(VtkCell::PolyLine, append_polyline(g, bl.points));
+    g.cell_data[0].values.push_back(bl.partition);
+    g.cell_data[1].values.push_back(bl.generator);
+    g.cell_data[2].values.push_back(bl.streamline);
+    g.cell_data[3].values.push_back(bl.singularity);
+  }
+  return g;
+}
+
+Grid partition_surfaces_grid(const partition::Partition& part) {
+  Grid g;
+  DataArray id{"surface_id", 1, {}, true}, sing{"singularity", 1, {}, true};
+  for (const auto& ps : part.surfaces) {
+    const auto base = static_cast<std::int64_t>(g.points.size());
+    g.points.insert(g.points.end(), ps.points.begin(), ps.points.end());
+    for (const auto& t : ps.triangles) {
+      g.add_cell(VtkCell::Triangle, {base + t[0], base + t[1], base + t[2]});
+      id.values.push_back(ps.id);
+      sing.values.push_back(ps.singularity);
+    }
+  }
+  g.cell_data = {id, sing};
+  return g;
+}
+
+void write_network_files(const std::filesystem::path& dir, const network::Singularities& sing,
+                         const network::LineNetwork& net, const partition::Partition& part) {
+  write_vtu(dir / "network.vtu", network_grid(sing, net));
+  write_vtu(dir / "boundary_lines.vtu", boundary_lines_grid(part));
+  write_vtu(dir / "partition_surfaces.vtu", partition_surfaces_grid(part));
+}
+
+}  // namespace mhx::io

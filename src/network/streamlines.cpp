@@ -1,0 +1,640 @@
+// The line network: seeds at singularities, traces along the cross fields, continuation
+// across medial edges, joins within r/3, smoothing.
+#include "network/streamlines.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <set>
+#include <unordered_map>
+
+#include "network/lookup.h"
+#include "network/surface_mesh.h"
+
+namespace mhx::network {
+
+const char* to_string(LineEnd e) {
+  switch (e) {
+    case LineEnd::Open: return "open";
+    case LineEnd::Boundary: return "boundary";
+    case LineEnd::Singularity: return "singularity";
+    case LineEnd::Streamline: return "streamline";
+    case LineEnd::MedialEdge: return "medial_edge";
+  }
+  return "?";
+}
+
+double Streamline::length() const {
+  double l = 0;
+  for (size_t i = 1; i < polyline.size(); ++i) l += (polyline[i] - polyline[i - 1]).norm();
+  return l;
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Points of the traced pieces, per surface, in a uniform hash grid (for joins).
+class PointGrid {
+ public:
+  explicit PointGrid(double cell) : cell_(cell) {}
+  struct Entry {
+    Vec3 x;
+    int piece;
+  };
+  void add(MedialSurfaceId s, const Vec3& x, int piece) { cells_[key(s, cell_of(x))].push_back({x, piece}); }
+  /// Nearest entry within `radius` of x on surface s for which `accept` holds.
+  template <class Accept>
+  const Entry* nearest(MedialSurfaceId s, const Vec3& x, double radius, Accept accept) const {
+    const Eigen::Vector3i c = cell_of(x);
+    const int reach = std::min(64, static_cast<int>(std::ceil(radius / cell_)));
+    const Entry* best = nullptr;
+    double best_d = radius;
+    for (int i = -reach; i <= reach; ++i)
+      for (int j = -reach; j <= reach; ++j)
+        for (int k = -reach; k <= reach; ++k) {
+          const auto it = cells_.find(key(s, c + Eigen::Vector3i(i, j, k)));
+          if (it == cells_.end()) continue;
+          for (const Entry& e : it->second) {
+            const double d = (e.x - x).norm();
+            if (d <= best_d && accept(e)) best_d = d, best = &e;
+          }
+        }
+    return best;
+  }
+
+ private:
+  Eigen::Vector3i cell_of(const Vec3& x) const {
+    return Eigen::Vector3i(static_cast<int>(std::floor(x.x() / cell_)), static_cast<int>(std::floor(x.y() / cell_)),
+                           static_cast<int>(std::floor(x.z() / cell_)));
+  }
+  static std::uint64_t key(MedialSurfaceId s, const Eigen::Vector3i& c) {
+    auto h = static_cast<std::uint64_t>(s.value) * 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < 3; ++i) h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(c[i]))) * 0x100000001B3ull;
+    return h;
+  }
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<Entry>> cells_;
+};
+
+/// A piece waiting to be traced.
+struct Seed {
+  int piece = -1;
+  SurfacePoint start;
+  Vec3 direction = Vec3::Zero();
+};
+
+class Tracer {
+ public:
+  Tracer(const medial::MedialObject& mo, const crossfield::CrossField& field, const Singularities& sing,
+         const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact, const NetworkParams& params)
+      : mo_(mo), field_(field), sing_(sing), model_(model), exact_(exact), params_(params),
+        grid_(std::max(mo.spacing, model.diagonal / 64)), meshes_(mo.surfaces.size()),
+        gen_of_(generator_of_entity(mo)) {
+    for (size_t l = 0; l < sing.lines.size(); ++l) {
+      const auto& line = sing.lines[l];
+      if (line.type == SingularityType::Type2 && line.surface.valid() && line.triangle >= 0)
+        singular_triangle_[{line.surface.value, line.triangle}] = static_cast<int>(l);
+    }
+  }
+
+  LineNetwork run() {
+    net_.roots.assign(sing_.lines.size(), {});
+    net_.line_partitions.assign(sing_.lines.size(), {});
+    for (size_t l = 0; l < sing_.lines.size(); ++l) {
+      const auto& line = sing_.lines[l];
+      if (line.type == SingularityType::Type2)
+        seed_type2(static_cast<int>(l));
+      else if (!line.surface.valid() && line.edge.valid())
+        seed_carried_type1(static_cast<int>(l));
+    }
+    const int cap = 200 * static_cast<int>(std::max<size_t>(1, net_.streamlines.size())) + 1000;
+    while (!queue_.empty()) {
+      Seed s = queue_.front();
+      queue_.pop_front();
+      if (static_cast<int>(net_.streamlines.size()) > cap) {
+        net_.streamlines[s.piece].end = LineEnd::Open;
+        continue;
+      }
+      trace(s);
+    }
+    smooth();
+    for (const auto& p : net_.streamlines) net_.dangling += p.end == LineEnd::Open;
+    return std::move(net_);
+  }
+
+ private:
+  bool has_field(MedialSurfaceId s) const {
+    const auto& f = field_.surfaces[s.index()];
+    return f.failure.empty() && !f.normal.empty();
+  }
+
+  const SurfaceMesh& mesh(MedialSurfaceId s) {
+    auto& m = meshes_[s.index()];
+    if (!m) m = std::make_unique<SurfaceMesh>(build_surface_mesh(mo_, s));
+    return *m;
+  }
+
+  std::array<int, 2> generators(MedialSurfaceId s) const { return mo_.surfaces[s.index()].generators; }
+
+  /// The touching vector from x to generator g (exact foot; nullopt if it has none).
+  std::optional<Vec3> touch_to(int g, const Vec3& x) const {
+    const auto foot = closest_on_generator(mo_.generators[g], model_, exact_, x);
+    if (!foot) return std::nullopt;
+    return *foot - x;
+  }
+
+  /// Generators of surface s other than those in `have`, whose touching vector t at x keeps
+  /// the partition surface of normal n smooth (t × d ∥ n).
+  void add_smooth_generators(MedialSurfaceId s, const Vec3& x, const Vec3& d, const Vec3& n, std::vector<int>& have) {
+    for (int g : generators(s)) {
+      if (g < 0 || std::find(have.begin(), have.end(), g) != have.end()) continue;
+      const auto t = touch_to(g, x);
+      if (!t || t->norm() == 0) continue;
+      const Vec3 c = t->cross(d);
+      if (c.norm() > 1e-9 * t->norm() && std::abs(c.normalized().dot(n)) > std::cos(20 * kPi / 180)) have.push_back(g);
+    }
+    std::sort(have.begin(), have.end());
+  }
+
+  int new_piece(int singularity, int parent, MedialSurfaceId s) {
+    Streamline p;
+    p.singularity = singularity;
+    p.parent = parent;
+    p.surface = s;
+    const int id = static_cast<int>(net_.streamlines.size());
+    p.root = parent < 0 ? id : net_.streamlines[parent].root;
+    p.partition = parent < 0 ? -1 : net_.streamlines[parent].partition;
+    net_.streamlines.push_back(std::move(p));
+    triangles_.emplace_back();
+    return id;
+  }
+
+  void push_point(int piece, const SurfacePoint& p) {
+    auto& sl = net_.streamlines[piece];
+    sl.polyline.push_back(p.x);
+    sl.radius.push_back(radius_at(mesh(sl.surface), p));
+    triangles_[piece].push_back(p.triangle);
+    grid_.add(sl.surface, p.x, piece);
+  }
+
+  /// Type-2: the separatrix directions around the singular triangle (where the cross has a
+  /// branch pointing straight away from the singular point), 4 − index of them.
+  void seed_type2(int l) {
+    const auto& line = sing_.lines[l];
+    const MedialSurfaceId s = line.surface;
+    if (!has_field(s)) return;
+    const SurfaceMesh& m = mesh(s);
+    const auto& f = field_.surfaces[s.index()];
+    const auto& tri = m.triangles[line.triangle];
+    const Vec3 c = (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3;
+    const Vec3 n = m.normal[line.triangle];
+    if (n.squaredNorm() == 0) return;
+    const int count = std::clamp(4 - line.index, 1, 8);
+    const Vec3 e1 = (m.positions[tri[1]] - m.positions[tri[0]]).normalized();
+    const Vec3 e2 = n.cross(e1);
+    const double rho = 1.5 * m.mean_edge;
+    constexpr int kSamples = 144;
+    std::vector<double> g(kSamples, 1e300);
+    std::vector<Walk> w(kSamples);
+    for (int i = 0; i < kSamples; ++i) {
+      const double phi = 2 * kPi * i / kSamples;
+      w[i] = walk(m, {line.triangle, c}, std::cos(phi) * e1 + std::sin(phi) * e2, rho);
+      if (w[i].border) continue;
+      const Vec3 radial = w[i].direction;
+      const Vec3 cd = cross_direction(m, f, w[i].end, radial);
+      if (cd.squaredNorm() == 0) continue;
+      const Vec3& nt = m.normal[w[i].end.triangle];
+      g[i] = std::atan2(radial.cross(cd).dot(nt), radial.dot(cd));
+    }
+    // Zero crossings of g where it varies smoothly: eight samples in a row, monotone and away
+    // from the ±π/4 jumps (where the nearest branch switches and interpolation blurs it).
+    // Along the circle the radial direction turns by 2π and the cross by 2π·index/4, so g
+    // falls overall (by 3π/2 at +1/4, 5π/2 at −1/4) and each falling zero is a separatrix;
+    // rising ones are blur next to a jump.
+    std::vector<double> zeros_by_trend[2];
+    auto at = [&](int i) { return g[((i % kSamples) + kSamples) % kSamples]; };
+    for (int i = 0; i < kSamples; ++i) {
+      const double a = at(i), b = at(i + 1);
+      bool falling = true, rising = true;
+      for (int k = i - 3; k <= i + 3; ++k) {
+        falling = falling && at(k) >= at(k + 1) && std::abs(at(k)) < 0.2 * kPi;
+        rising = rising && at(k) <= at(k + 1) && std::abs(at(k)) < 0.2 * kPi;
+      }
+      if ((falling && a >= 0 && b < 0) || (rising && a <= 0 && b > 0)) {
+        const double t = a == b ? 0 : a / (a - b);
+        zeros_by_trend[falling ? 0 : 1].push_back(2 * kPi * (i + t) / kSamples);
+      }
+    }
+    std::vector<double> zeros = zeros_by_trend[0];
+    std::vector<double> phis = zeros;
+    if (static_cast<int>(zeros.size()) != count) {
+      ++net_.fallback_seeds;
+      const double phi0 = zeros.empty() ? 0 : zeros.front();
+      phis.clear();
+      for (int k = 0; k < count; ++k) phis.push_back(phi0 + 2 * kPi * k / count);
+    }
+    const auto& gens = generators(s);
+    for (double phi : phis) {
+      const Walk start = walk(m, {line.triangle, c}, std::cos(phi) * e1 + std::sin(phi) * e2, rho);
+      const int id = new_piece(l, -1, s);
+      auto& p = net_.streamlines[id];
+      p.partition = net_.partitions++;
+      for (int gi : gens)
+        if (gi >= 0) p.associated.push_back(gi);
+      std::sort(p.associated.begin(), p.associated.end());
+      push_point(id, {line.triangle, c});
+      push_point(id, start.end);
+      net_.roots[l].push_back(id);
+      if (start.border) {
+        finish_on_border(id, start.end, start.direction);
+        continue;
+      }
+      queue_.push_back({id, start.end, start.direction});
+    }
+  }
+
+  /// Type-1 carried by a medial edge: at each end that is a medial vertex, one streamline per
+  /// touching generator of the line, on a surface at the vertex holding that generator, in the
+  /// plane through the line and the touching vector (the partition surface towards it).
+  void seed_carried_type1(int l) {
+    const auto& line = sing_.lines[l];
+    const auto& e = mo_.edges[line.edge.index()];
+    if (line.polyline.size() < 2) return;
+    // The generators around the line, with their partition ids (shared by both ends).
+    const Vec3 mid = line.polyline[line.polyline.size() / 2];
+    int mid_point = -1;
+    double best = 1e300;
+    for (int pi : e.polyline) {
+      const double d = (mo_.points[pi].position - mid).norm();
+      if (d < best) best = d, mid_point = pi;
+    }
+    if (mid_point < 0) return;
+    std::vector<std::pair<int, int>> parts;
+    for (const auto& t : mo_.points[mid_point].touches) {
+      const auto it = gen_of_.find({static_cast<int>(t.entity.kind), t.entity.index});
+      if (it == gen_of_.end()) continue;
+      if (std::none_of(parts.begin(), parts.end(), [&](const auto& q) { return q.first == it->second; }))
+        parts.emplace_back(it->second, net_.partitions++);
+    }
+    net_.line_partitions[l] = parts;
+    const std::set<MedialSurfaceId> own(e.surfaces.begin(), e.surfaces.end());
+    for (int side = 0; side < 2; ++side) {
+      const Vec3 end = side == 0 ? line.polyline.front() : line.polyline.back();
+      const Vec3 inner = side == 0 ? line.polyline[1] : line.polyline[line.polyline.size() - 2];
+      // The medial vertex at this end.
+      MedialVertexId vid;
+      double vd = 1e300;
+      for (MedialVertexId v : e.ends) {
+        if (!v.valid()) continue;
+        const double d = (mo_.points[mo_.vertices[v.index()].point].position - end).norm();
+        if (d < vd) vd = d, vid = v;
+      }
+      if (!vid.valid() || vd > std::max(0.25 * e.length, 4 * mo_.spacing)) continue;  // ends on the boundary
+      const Vec3 vpos = mo_.points[mo_.vertices[vid.index()].point].position;
+      const Vec3 tau = (end - inner).normalized();
+      std::set<MedialSurfaceId> around;
+      for (MedialEdgeId ve : mo_.vertices[vid.index()].edges)
+        for (MedialSurfaceId s : mo_.edges[ve.index()].surfaces)
+          if (!own.count(s) && has_field(s)) around.insert(s);
+      for (const auto& [g, partition] : parts) {
+        const auto t = touch_to(g, vpos);
+        if (!t || t->norm() == 0) continue;
+        const Vec3 tk = t->normalized();
+        const Vec3 nk = tau.cross(tk);
+        if (nk.norm() < 1e-6) continue;
+        // The surface at the vertex holding g where the partition plane cuts a direction into it.
+        double best_score = -1;
+        Seed chosen;
+        MedialSurfaceId chosen_s;
+        Vec3 chosen_n;
+        for (MedialSurfaceId s : around) {
+          const auto gs = generators(s);
+          if (gs[0] != g && gs[1] != g) continue;
+          const SurfaceMesh& m = mesh(s);
+          const SurfacePoint p = closest_point(m, vpos);
+          if (p.triangle < 0 || (p.x - vpos).norm() > 3 * mo_.spacing) continue;
+          Vec3 d = nk.normalized().cross(m.normal[p.triangle]);
+          if (d.norm() < 0.2) continue;  // the surface is nearly the partition plane itself
+          d.normalize();
+          if (d.dot(tau + tk) < 0) d = -d;
+          if (std::abs(d.dot(tau)) > 0.95) continue;  // along the line itself
+          // Start a little way in: at the vertex itself the triangle holding it is ambiguous,
+          // and a re-meshed sheet's corner may be a sliver there.
+          SurfacePoint q;
+          Walk probe;
+          for (double k : {0.5, 1.0, 2.0, 3.0}) {
+            q = closest_point(m, vpos + k * m.mean_edge * d);
+            probe = walk(m, q, d, 2 * m.mean_edge);
+            if (!probe.border) break;
+          }
+          if (probe.border && probe.length < m.mean_edge) continue;  // the plane leaves the surface at once
+          const double score = probe.length / (2 * m.mean_edge) + d.dot(tau + tk);
+          if (score > best_score) best_score = score, chosen = {-1, q, d}, chosen_s = s, chosen_n = nk.normalized();
+        }
+        if (!chosen_s.valid()) continue;
+        const int id = new_piece(l, -1, chosen_s);
+        auto& piece = net_.streamlines[id];
+        piece.partition = partition;
+        piece.associated = {g};
+        add_smooth_generators(chosen_s, chosen.start.x, chosen.direction, chosen_n, piece.associated);
+        net_.streamlines[id].polyline.push_back(vpos);
+        net_.streamlines[id].radius.push_back(mo_.points[mo_.vertices[vid.index()].point].radius);
+        triangles_[id].push_back(-1);
+        push_point(id, chosen.start);
+        net_.roots[l].push_back(id);
+        chosen.piece = id;
+        queue_.push_back(chosen);
+      }
+    }
+  }
+
+  /// Distance below which the piece joins a streamline or a singularity near x.
+  double join_radius(const SurfaceMesh& m, const SurfacePoint& p) const {
+    return std::max(params_.join_distance * radius_at(m, p), 0.5 * m.mean_edge);
+  }
+
+  /// Ends the piece where it came near another streamline or a singular point (true if so).
+  bool try_join(int piece, const SurfaceMesh& m, const SurfacePoint& p, double travelled) {
+    auto& sl = net_.streamlines[piece];
+    const double r = join_radius(m, p);
+    const Vec3 start = sl.polyline.front();
+    const double guard = 2 * r + 3 * m.mean_edge;
+    // Singular points of this surface (other than its own, until it has gone far).
+    for (const auto& [key, l] : singular_triangle_) {
+      if (key.first != sl.surface.value) continue;
+      if (l == sl.singularity && travelled < 2 * guard) continue;
+      const Vec3 c = sing_.lines[l].polyline.size() == 3 ? sing_.lines[l].polyline[1] : sing_.lines[l].polyline.front();
+      if ((c - p.x).norm() < r && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) {
+        sl.polyline.push_back(c);
+        sl.radius.push_back(sl.radius.back());
+        triangles_[piece].push_back(key.second);
+        sl.end = LineEnd::Singularity;
+        sl.end_target = l;
+        return true;
+      }
+    }
+    const auto* hit = grid_.nearest(sl.surface, p.x, r, [&](const PointGrid::Entry& e) {
+      if (e.piece == piece) return false;
+      const auto& other = net_.streamlines[e.piece];
+      // Siblings from the same singularity start together, and lines ending at it arrive
+      // there: not a join near the start.
+      const bool at_own = other.singularity == sl.singularity ||
+                          (other.end == LineEnd::Singularity && other.end_target == sl.singularity);
+      if (at_own && (e.x - start).norm() < guard) return false;
+      if (other.parent == sl.parent && sl.parent >= 0 && (e.x - start).norm() < guard) return false;
+      return true;
+    });
+    if (!hit) return false;
+    // Reaching the first stretch of another singular point's streamline is reaching that point.
+    const auto& other = net_.streamlines[hit->piece];
+    if (other.parent < 0 && other.singularity >= 0 && other.singularity != sl.singularity &&
+        sing_.lines[other.singularity].type == SingularityType::Type2 && other.polyline.size() >= 2 &&
+        (hit->x - other.polyline.front()).norm() <= (other.polyline[1] - other.polyline.front()).norm() * 1.01) {
+      sl.polyline.push_back(other.polyline.front());
+      sl.radius.push_back(sl.radius.back());
+      triangles_[piece].push_back(-1);
+      sl.end = LineEnd::Singularity;
+      sl.end_target = other.singularity;
+      return true;
+    }
+    sl.polyline.push_back(hit->x);
+    sl.radius.push_back(sl.radius.back());
+    triangles_[piece].push_back(-1);
+    sl.end = LineEnd::Streamline;
+    sl.end_target = hit->piece;
+    return true;
+  }
+
+  /// A root whose direction is that of a line already arriving at its singularity is that
+  /// line (the separatrix joining two singular points, traced from the other end).
+  bool join_arrival(int piece) {
+    auto& sl = net_.streamlines[piece];
+    if (sl.parent >= 0 || sl.polyline.size() < 2) return false;
+    const Vec3 c = sl.polyline.front();
+    const Vec3 out = (sl.polyline[1] - c).normalized();
+    for (size_t i = 0; i < net_.streamlines.size(); ++i) {
+      const auto& other = net_.streamlines[i];
+      if (static_cast<int>(i) == piece || other.end != LineEnd::Singularity || other.end_target != sl.singularity ||
+          other.surface != sl.surface || other.polyline.size() < 3)
+        continue;
+      const Vec3 from = other.polyline[other.polyline.size() - 2] - other.polyline.back();
+      if (from.norm() > 0 && from.normalized().dot(out) > std::cos(30 * kPi / 180)) {
+        sl.end = LineEnd::Streamline;
+        sl.end_target = static_cast<int>(i);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void trace(const Seed& seed) {
+    const int piece = seed.piece;
+    const MedialSurfaceId s = net_.streamlines[piece].surface;
+    const SurfaceMesh& m = mesh(s);
+    const auto& f = field_.surfaces[s.index()];
+    const double h = params_.step * m.mean_edge;
+    if (!(h > 0)) return;
+    SurfacePoint p = seed.start;
+    Vec3 dir = seed.direction;
+    double travelled = 0;
+    if (join_arrival(piece)) return;
+    if (try_join(piece, m, p, travelled)) return;
+    const double max_length = params_.max_length * model_.diagonal;
+    while (travelled < max_length) {
+      Vec3 d1 = cross_direction(m, f, p, dir);
+      if (d1.squaredNorm() == 0) d1 = dir;
+      const Walk w1 = walk(m, p, d1, h);
+      Vec3 d = d1;
+      if (!w1.border) {
+        const Vec3 d2 = cross_direction(m, f, w1.end, d1);
+        if (d2.squaredNorm() > 0 && d2.dot(d1) > 0) d = (d1 + d2).normalized();
+      }
+      const Walk w = walk(m, p, d, h);
+      if (w.length <= 1e-12 * h && !w.border) break;  // stuck
+      p = w.end;
+      dir = w.direction;
+      travelled += w.length;
+      push_point(piece, p);
+      if (w.border) {
+        finish_on_border(piece, p, dir);
+        return;
+      }
+      const auto st = singular_triangle_.find({s.value, p.triangle});
+      if (st != singular_triangle_.end() && st->second != net_.streamlines[piece].singularity) {
+        auto& sl = net_.streamlines[piece];
+        sl.polyline.push_back(sing_.lines[st->second].polyline.size() == 3 ? sing_.lines[st->second].polyline[1]
+                                                                          : sl.polyline.back());
+        sl.radius.push_back(sl.radius.back());
+        triangles_[piece].push_back(p.triangle);
+        sl.end = LineEnd::Singularity;
+        sl.end_target = st->second;
+        return;
+      }
+      if (try_join(piece, m, p, travelled)) return;
+    }
+    net_.streamlines[piece].end = LineEnd::Open;
+  }
+
+  /// The piece reached its surface's border at p going along dir: the boundary (radius → 0),
+  /// or a medial edge, where it continues into the other surfaces sharing a generator with it.
+  void finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir) {
+    const MedialSurfaceId s = net_.streamlines[piece].surface;
+    const SurfaceMesh& m = mesh(s);
+    const double r = radius_at(m, p);
+    if (r < params_.boundary_radius * mo_.spacing) {
+      end_on_boundary(piece, dir);
+      return;
+    }
+    const double seam_distance = std::max(3 * mo_.spacing, 0.5 * r);
+    // The nearest medial edge of this surface.
+    MedialEdgeId best_e;
+    double best_d = 1e300;
+    Vec3 best_x = p.x;
+    for (MedialEdgeId eid : mo_.surfaces[s.index()].edges) {
+      const auto& pl = mo_.edges[eid.index()].polyline;
+      for (size_t i = 0; i + 1 < pl.size(); ++i) {
+        const Vec3 a = mo_.points[pl[i]].position, b = mo_.points[pl[i + 1]].position;
+        const Vec3 ab = b - a;
+        const double t = ab.squaredNorm() > 0 ? std::clamp((p.x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+        const double d = (a + t * ab - p.x).norm();
+        if (d < best_d) best_d = d, best_e = eid, best_x = a + t * ab;
+      }
+    }
+    if (!best_e.valid() || best_d > seam_distance) {
+      // Not a seam: the surface's mesh stops short of the boundary (its last ring of balls
+      // is still a little away from the convex edge), or it has a hole that is neither.
+      if (r < params_.boundary_band * mo_.spacing)
+        end_on_boundary(piece, dir);
+      else
+        net_.streamlines[piece].end = LineEnd::Open;
+      return;
+    }
+    // A continuation that cannot get into its surface (it meets the border at once) stops
+    // here rather than bouncing between the surfaces at a junction.
+    if (net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
+      net_.streamlines[piece].end = LineEnd::Open;
+      return;
+    }
+    net_.streamlines[piece].end = LineEnd::MedialEdge;
+    net_.streamlines[piece].end_target = best_e.value;
+    const std::vector<int> assoc = net_.streamlines[piece].associated;
+    for (MedialSurfaceId s2 : mo_.edges[best_e.index()].surfaces) {
+      if (s2 == s) continue;
+      std::vector<int> shared;
+      for (int g : generators(s2))
+        if (g >= 0 && std::find(assoc.begin(), assoc.end(), g) != assoc.end()) shared.push_back(g);
+      if (shared.empty()) continue;
+      if (!has_field(s2)) {
+        // The trace has nowhere to go on: a dangling end of the network.
+        const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
+        net_.streamlines[piece].children.push_back(id);
+        net_.streamlines[id].associated = shared;
+        push_point_raw(id, best_x, r);
+        net_.streamlines[id].end = LineEnd::Open;
+        continue;
+      }
+      const SurfaceMesh& m2 = mesh(s2);
+      const SurfacePoint p2 = closest_point(m2, best_x);
+      if (p2.triangle < 0 || (p2.x - best_x).norm() > seam_distance) continue;
+      const auto& tri = m2.triangles[p2.triangle];
+      Vec3 inward = (m2.positions[tri[0]] + m2.positions[tri[1]] + m2.positions[tri[2]]) / 3 - p2.x;
+      const Vec3 n2 = m2.normal[p2.triangle];
+      inward -= inward.dot(n2) * n2;
+      // The partition surface's normal: the shared touching vector × the trace's direction.
+      const auto t = touch_to(shared.front(), best_x);
+      Vec3 d2 = inward;
+      Vec3 np = Vec3::Zero();
+      if (t && t->norm() > 0 && t->normalized().cross(dir).norm() > 0.1) {
+        np = t->normalized().cross(dir).normalized();
+        const Vec3 c = np.cross(n2);
+        if (c.norm() > 0.2) d2 = c.dot(inward) >= 0 ? c : Vec3(-c);
+      }
+      if (d2.norm() == 0) continue;
+      d2.normalize();
+      const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
+      net_.streamlines[piece].children.push_back(id);
+      net_.streamlines[id].associated = shared;
+      if (np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
+      push_point(id, p2);
+      // Go on from half an edge in (on the border, and at corners, the triangle is ambiguous).
+      const SurfacePoint in = closest_point(m2, p2.x + 0.5 * m2.mean_edge * d2);
+      push_point(id, in);
+      queue_.push_back({id, in, d2});
+    }
+    if (net_.streamlines[piece].children.empty()) net_.streamlines[piece].end = LineEnd::Open;
+  }
+
+  /// Ends the piece on the boundary. The surface's mesh stops where its balls are still a
+  /// little away from the boundary: the last stretch is extrapolated to zero radius (from
+  /// the rate at which the radius falls along the trace; exact between planes).
+  void end_on_boundary(int piece, const Vec3& dir) {
+    auto& sl = net_.streamlines[piece];
+    sl.end = LineEnd::Boundary;
+    const size_t n = sl.polyline.size();
+    if (n < 2) return;
+    double run = 0;
+    size_t k = n - 1;
+    while (k > 0 && run < 2 * mo_.spacing) run += (sl.polyline[k] - sl.polyline[k - 1]).norm(), --k;
+    if (!(run > 0)) return;
+    const double rate = (sl.radius[k] - sl.radius[n - 1]) / run;
+    const double r = sl.radius[n - 1];
+    if (!(rate > 0.05) || !(r > 0)) return;
+    const double ext = std::min(r / rate, 3 * mo_.spacing);
+    push_point_raw(piece, sl.polyline[n - 1] + ext * dir.normalized(), std::max(0.0, r - rate * ext));
+  }
+
+  void push_point_raw(int piece, const Vec3& x, double r) {
+    net_.streamlines[piece].polyline.push_back(x);
+    net_.streamlines[piece].radius.push_back(r);
+    triangles_[piece].push_back(-1);
+  }
+
+  /// A few Laplacian passes on every piece; the ends stay, the other points move in the
+  /// plane of their triangle.
+  void smooth() {
+    for (size_t i = 0; i < net_.streamlines.size(); ++i) {
+      auto& pl = net_.streamlines[i].polyline;
+      if (pl.size() < 3) continue;
+      const SurfaceMesh& m = mesh(net_.streamlines[i].surface);
+      for (int pass = 0; pass < params_.smoothing; ++pass) {
+        std::vector<Vec3> next = pl;
+        for (size_t k = 1; k + 1 < pl.size(); ++k) {
+          const int t = triangles_[i][k];
+          if (t < 0) continue;
+          Vec3 x = 0.5 * pl[k] + 0.25 * (pl[k - 1] + pl[k + 1]);
+          const Vec3& n = m.normal[t];
+          x -= (x - pl[k]).dot(n) * n;
+          next[k] = x;
+        }
+        pl = std::move(next);
+      }
+    }
+  }
+
+  const medial::MedialObject& mo_;
+  const crossfield::CrossField& field_;
+  const Singularities& sing_;
+  const geometry::BoundaryModel& model_;
+  const geometry::ExactGeometry& exact_;
+  const NetworkParams& params_;
+  PointGrid grid_;
+  std::vector<std::unique_ptr<SurfaceMesh>> meshes_;
+  std::map<std::pair<int, int>, int> gen_of_;
+  std::map<std::pair<int, int>, int> singular_triangle_;  ///< (surface, triangle) → Type-2 line
+  std::deque<Seed> queue_;
+  std::vector<std::vector<int>> triangles_;                ///< per piece, per point: its triangle (-1 unknown)
+  LineNetwork net_;
+};
+
+}  // namespace
+
+LineNetwork trace_network(const medial::MedialObject& mo, const crossfield::CrossField& field,
+                          const Singularities& sing, const geometry::BoundaryModel& model,
+                          const geometry::ExactGeometry& exact, const NetworkParams& params) {
+  return Tracer(mo, field, sing, model, exact, params).run();
+}
+
+}  // namespace mhx::network

@@ -1,0 +1,82 @@
+// Stage 5, second half: the line network (paper §6, "Streamlines", "Boundary association",
+// "Local control", "Line network"). From each Type-2 singular point 3 or 5 streamlines follow
+// the cross field of its surface; from each end of a Type-1 line carried by a medial edge,
+// 3 or 5 start on the surfaces around that end, one per touching vector of the line. A trace
+// reaching a medial edge continues into the other surfaces there that share a boundary
+// entity with it (two on a non-degenerate edge), turned so that its partition surface stays
+// smooth; it stops on the boundary (ball radius → 0), at a singularity, or where it comes
+// within r/3 of another streamline (r the local radius), which it then joins.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "crossfield/cross_field.h"
+#include "geometry/geometry.h"
+#include "medial/medial_object.h"
+#include "network/singularities.h"
+
+namespace mhx::network {
+
+/// \brief How a streamline ends.
+enum class LineEnd : std::uint8_t {
+  Open = 0,         ///< nowhere valid (dangling): lost, too long, or a surface without a field
+  Boundary = 1,     ///< on the solid's boundary (a border of its surface where the radius vanishes)
+  Singularity = 2,  ///< at a singularity line (`end_target` = its index in Singularities::lines)
+  Streamline = 3,   ///< joined another streamline (`end_target` = its index)
+  MedialEdge = 4,   ///< on a medial edge, continued by its `children` on the other surfaces
+};
+const char* to_string(LineEnd e);
+
+/// \brief One piece of streamline, on one medial surface.
+struct Streamline {
+  int singularity = -1;            ///< the singularity line its root starts from
+  int parent = -1;                 ///< the piece it continues across a medial edge (-1: a root)
+  int root = -1;                   ///< the root piece (starting at the singularity); itself for a root
+  int partition = -1;              ///< the partition surface it supports (one per root)
+  MedialSurfaceId surface;         ///< the surface it runs on
+  std::vector<Vec3> polyline;      ///< ≥ 1 points on the surface, from its start
+  std::vector<double> radius;      ///< ball radius at each point
+  std::vector<int> associated;     ///< generator indices its partition surface runs to (paper's t_v × t ≈ n)
+  LineEnd end = LineEnd::Open;
+  int end_target = -1;             ///< see LineEnd
+  std::vector<int> children;       ///< pieces continuing it (end == MedialEdge)
+  double length() const;
+};
+
+struct NetworkParams {
+  /// Trace step relative to the surface's mean edge length.
+  double step = 0.5;
+  /// Streamlines closer than this times the local radius are joined (paper: r/3).
+  double join_distance = 1.0 / 3.0;
+  /// A trace ends on the boundary where the radius drops below this times the medial spacing.
+  double boundary_radius = 0.5;
+  /// A border away from every medial edge is the boundary if the radius there is below this
+  /// times the spacing (else the trace is lost there).
+  double boundary_band = 3.0;
+  /// Give up on a piece after this length, relative to the bounding-box diagonal.
+  double max_length = 2.0;
+  /// Laplacian smoothing passes on each piece (ends fixed, points kept on the surface).
+  int smoothing = 3;
+};
+
+struct LineNetwork {
+  std::vector<Streamline> streamlines;
+  /// Per singularity line: its root streamlines (3 or 5 per Type-2 point, per Type-1 end).
+  std::vector<std::vector<int>> roots;
+  int dangling = 0;       ///< pieces ending Open
+  int partitions = 0;     ///< number of partition ids handed out
+  /// Type-2 points whose separatrices were not all found as zero crossings of the field
+  /// (their streamlines then start at even angles from the one found).
+  int fallback_seeds = 0;
+  /// Per singularity line: the partition id of each of its touching generators (Type-1 lines
+  /// carried by a medial edge: the partition surface from the line towards that generator).
+  std::vector<std::vector<std::pair<int, int>>> line_partitions;  ///< (generator, partition)
+};
+
+/// \brief Traces the streamlines of every singularity line.
+LineNetwork trace_network(const medial::MedialObject& mo, const crossfield::CrossField& field,
+                          const Singularities& sing, const geometry::BoundaryModel& model,
+                          const geometry::ExactGeometry& exact, const NetworkParams& params = {});
+
+}  // namespace mhx::network

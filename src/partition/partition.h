@@ -1,0 +1,52 @@
+// Stage 6 (paper §7): boundary lines and partition surfaces. Every streamline, and every
+// Type-1 line carried by a medial edge, is projected onto each boundary entity it is
+// associated with (the foot of each of its points there, i.e. along its touching vectors):
+// those are the boundary lines. The ruled strip swept by the touching vectors between the
+// medial line and its boundary line is a piece of partition surface; the pieces of one root
+// streamline (all its continuations) make one partition surface.
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "geometry/geometry.h"
+#include "medial/medial_object.h"
+#include "network/singularities.h"
+#include "network/streamlines.h"
+
+namespace mhx::partition {
+
+using Vec3 = Eigen::Vector3d;
+
+/// \brief A medial line's projection onto one boundary generator.
+struct BoundaryLine {
+  int streamline = -1;          ///< the streamline piece projected (-1: a singularity line)
+  int singularity = -1;         ///< the singularity line projected, or the one the streamline comes from
+  int generator = -1;           ///< index into MedialObject::generators
+  int partition = -1;           ///< the partition surface it bounds
+  std::vector<Vec3> points;     ///< feet, one per point of the medial line
+};
+
+/// \brief One partition surface as a triangle mesh (strips, not welded to each other).
+struct PartitionSurface {
+  int id = -1;                                 ///< partition id (LineNetwork)
+  int singularity = -1;                        ///< the singularity line it emanates from
+  std::vector<Vec3> points;                    ///< #P
+  std::vector<std::array<int, 3>> triangles;   ///< #T indices into points
+  double area = 0;
+};
+
+struct Partition {
+  std::vector<BoundaryLine> boundary_lines;
+  std::vector<PartitionSurface> surfaces;      ///< indexed by partition id (some may be empty)
+  /// max over boundary-line points of their distance to the solid's boundary / diagonal
+  double max_boundary_gap = 0;
+  int missing_feet = 0;                        ///< points of medial lines with no foot on their generator
+};
+
+/// \brief Boundary lines and partition surfaces of a line network.
+Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,
+                          const network::LineNetwork& net, const geometry::BoundaryModel& model,
+                          const geometry::ExactGeometry& exact);
+
+}  // namespace mhx::partition
