@@ -43,8 +43,11 @@ class PointGrid {
   struct Entry {
     Vec3 x;
     int piece;
+    double radius;
   };
-  void add(MedialSurfaceId s, const Vec3& x, int piece) { cells_[key(s, cell_of(x))].push_back({x, piece}); }
+  void add(MedialSurfaceId s, const Vec3& x, int piece, double radius) {
+    cells_[key(s, cell_of(x))].push_back({x, piece, radius});
+  }
   /// Nearest entry within `radius` of x on surface s for which `accept` holds.
   template <class Accept>
   const Entry* nearest(MedialSurfaceId s, const Vec3& x, double radius, Accept accept) const {
@@ -102,6 +105,7 @@ class Tracer {
 
   LineNetwork run() {
     net_.roots.assign(sing_.lines.size(), {});
+    net_.seeded_ends.assign(sing_.lines.size(), 0);
     net_.line_partitions.assign(sing_.lines.size(), {});
     for (size_t l = 0; l < sing_.lines.size(); ++l) {
       const auto& line = sing_.lines[l];
@@ -177,7 +181,7 @@ class Tracer {
     sl.polyline.push_back(p.x);
     sl.radius.push_back(radius_at(mesh(sl.surface), p));
     triangles_[piece].push_back(p.triangle);
-    grid_.add(sl.surface, p.x, piece);
+    grid_.add(sl.surface, p.x, piece, sl.radius.back());
   }
 
   /// Type-2: the separatrix directions around the singular triangle (where the cross has a
@@ -193,6 +197,7 @@ class Tracer {
     const Vec3 n = m.normal[line.triangle];
     if (n.squaredNorm() == 0) return;
     const int count = std::clamp(4 - line.index, 1, 8);
+    net_.seeded_ends[l] = 1;
     const Vec3 e1 = (m.positions[tri[1]] - m.positions[tri[0]]).normalized();
     const Vec3 e2 = n.cross(e1);
     const double rho = 1.5 * m.mean_edge;
@@ -295,6 +300,7 @@ class Tracer {
       if (!vid.valid() || vd > std::max(0.25 * e.length, 4 * mo_.spacing)) continue;  // ends on the boundary
       const Vec3 vpos = mo_.points[mo_.vertices[vid.index()].point].position;
       const Vec3 tau = (end - inner).normalized();
+      ++net_.seeded_ends[l];
       std::set<MedialSurfaceId> around;
       for (MedialEdgeId ve : mo_.vertices[vid.index()].edges)
         for (MedialSurfaceId s : mo_.edges[ve.index()].surfaces)
@@ -369,7 +375,7 @@ class Tracer {
       const Vec3 c = sing_.lines[l].polyline.size() == 3 ? sing_.lines[l].polyline[1] : sing_.lines[l].polyline.front();
       if ((c - p.x).norm() < r && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) {
         sl.polyline.push_back(c);
-        sl.radius.push_back(sl.radius.back());
+        sl.radius.push_back(radius_at(m, {key.second, c}));
         triangles_[piece].push_back(key.second);
         sl.end = LineEnd::Singularity;
         sl.end_target = l;
@@ -394,14 +400,14 @@ class Tracer {
         sing_.lines[other.singularity].type == SingularityType::Type2 && other.polyline.size() >= 2 &&
         (hit->x - other.polyline.front()).norm() <= (other.polyline[1] - other.polyline.front()).norm() * 1.01) {
       sl.polyline.push_back(other.polyline.front());
-      sl.radius.push_back(sl.radius.back());
+      sl.radius.push_back(other.radius.front());
       triangles_[piece].push_back(-1);
       sl.end = LineEnd::Singularity;
       sl.end_target = other.singularity;
       return true;
     }
     sl.polyline.push_back(hit->x);
-    sl.radius.push_back(sl.radius.back());
+    sl.radius.push_back(hit->radius);
     triangles_[piece].push_back(-1);
     sl.end = LineEnd::Streamline;
     sl.end_target = hit->piece;
@@ -465,9 +471,10 @@ class Tracer {
       const auto st = singular_triangle_.find({s.value, p.triangle});
       if (st != singular_triangle_.end() && st->second != net_.streamlines[piece].singularity) {
         auto& sl = net_.streamlines[piece];
-        sl.polyline.push_back(sing_.lines[st->second].polyline.size() == 3 ? sing_.lines[st->second].polyline[1]
-                                                                          : sl.polyline.back());
-        sl.radius.push_back(sl.radius.back());
+        const Vec3 c = sing_.lines[st->second].polyline.size() == 3 ? sing_.lines[st->second].polyline[1]
+                                                                     : sl.polyline.back();
+        sl.polyline.push_back(c);
+        sl.radius.push_back(radius_at(m, {p.triangle, c}));
         triangles_[piece].push_back(p.triangle);
         sl.end = LineEnd::Singularity;
         sl.end_target = st->second;
@@ -569,7 +576,8 @@ class Tracer {
 
   /// Ends the piece on the boundary. The surface's mesh stops where its balls are still a
   /// little away from the boundary: the last stretch is extrapolated to zero radius (from
-  /// the rate at which the radius falls along the trace; exact between planes).
+  /// the rate at which the radius falls along the trace), then put on the boundary where
+  /// the feet on the surface's two generators meet there (a convex edge).
   void end_on_boundary(int piece, const Vec3& dir) {
     auto& sl = net_.streamlines[piece];
     sl.end = LineEnd::Boundary;
@@ -583,7 +591,14 @@ class Tracer {
     const double r = sl.radius[n - 1];
     if (!(rate > 0.05) || !(r > 0)) return;
     const double ext = std::min(r / rate, 3 * mo_.spacing);
-    push_point_raw(piece, sl.polyline[n - 1] + ext * dir.normalized(), std::max(0.0, r - rate * ext));
+    Vec3 x = sl.polyline[n - 1] + ext * dir.normalized();
+    const auto gens = generators(sl.surface);
+    if (gens[0] >= 0 && gens[1] >= 0) {
+      const auto f0 = closest_on_generator(mo_.generators[gens[0]], model_, exact_, x);
+      const auto f1 = closest_on_generator(mo_.generators[gens[1]], model_, exact_, x);
+      if (f0 && f1 && (*f0 - *f1).norm() < 0.5 * mo_.spacing) x = 0.5 * (*f0 + *f1);
+    }
+    push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
   }
 
   void push_point_raw(int piece, const Vec3& x, double r) {
@@ -592,25 +607,31 @@ class Tracer {
     triangles_[piece].push_back(-1);
   }
 
-  /// A few Laplacian passes on every piece; the ends stay, the other points move in the
-  /// plane of their triangle.
+  /// A few Laplacian passes on every piece; the ends stay, the other points move by walking
+  /// on the surface towards their smoothed position (so they stay on it), and take the
+  /// radius found there.
   void smooth() {
     for (size_t i = 0; i < net_.streamlines.size(); ++i) {
-      auto& pl = net_.streamlines[i].polyline;
+      auto& sl = net_.streamlines[i];
+      auto& pl = sl.polyline;
       if (pl.size() < 3) continue;
-      const SurfaceMesh& m = mesh(net_.streamlines[i].surface);
+      const SurfaceMesh& m = mesh(sl.surface);
       for (int pass = 0; pass < params_.smoothing; ++pass) {
         std::vector<Vec3> next = pl;
         for (size_t k = 1; k + 1 < pl.size(); ++k) {
           const int t = triangles_[i][k];
           if (t < 0) continue;
-          Vec3 x = 0.5 * pl[k] + 0.25 * (pl[k - 1] + pl[k + 1]);
-          const Vec3& n = m.normal[t];
-          x -= (x - pl[k]).dot(n) * n;
-          next[k] = x;
+          const Vec3 target = 0.5 * pl[k] + 0.25 * (pl[k - 1] + pl[k + 1]);
+          const Vec3 move = target - pl[k];
+          if (move.norm() == 0) continue;
+          const Walk w = walk(m, {t, pl[k]}, move, move.norm());
+          next[k] = w.end.x;
+          triangles_[i][k] = w.end.triangle;
         }
         pl = std::move(next);
       }
+      for (size_t k = 1; k + 1 < pl.size(); ++k)
+        if (triangles_[i][k] >= 0) sl.radius[k] = radius_at(m, {triangles_[i][k], pl[k]});
     }
   }
 

@@ -64,6 +64,9 @@ struct LineNetwork {
   std::vector<Streamline> streamlines;
   /// Per singularity line: its root streamlines (3 or 5 per Type-2 point, per Type-1 end).
   std::vector<std::vector<int>> roots;
+  /// Per singularity line: how many of its ends were seeded (Type-2: 1, the point itself;
+  /// Type-1 carried by a medial edge: the ends at a medial vertex, 0–2).
+  std::vector<int> seeded_ends;
   int dangling = 0;       ///< pieces ending Open
   int partitions = 0;     ///< number of partition ids handed out
   /// Type-2 points whose separatrices were not all found as zero crossings of the field

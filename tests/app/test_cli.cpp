@@ -119,6 +119,31 @@ TEST(Cli, FieldsWritesFilesAndReportKeys) {
   EXPECT_FALSE(fs::exists(none));
 }
 
+TEST(Cli, NetworkWritesFilesAndReportKeys) {
+  const fs::path out = fresh_dir("network_plate");
+  const Result r = run("network builtin:short_prism:n=5 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"medial_surfaces.vtu", "crosses.vtu", "singularity_lines.vtu", "network.vtu",
+                        "boundary_lines.vtu", "partition_surfaces.vtu", "report.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(rep["network"]["streamlines"].get<int>() >= 5, true);
+  EXPECT_EQ(rep["network"]["dangling"], 0);
+  EXPECT_EQ(rep["partition"]["surfaces"], 5);  // one per streamline of the positive singularity
+  EXPECT_LE(rep["partition"]["max_boundary_gap"].get<double>(), 1e-3);
+  for (const char* k : {"network_s", "partition_s"}) EXPECT_TRUE(rep["time"].contains(k)) << k;
+  const std::string net = slurp(out / "network.vtu");
+  for (const char* a : {"Name=\"kind\"", "Name=\"sign\"", "Name=\"surface_id\"", "Name=\"end\""})
+    EXPECT_NE(net.find(a), std::string::npos) << a;
+  EXPECT_NE(slurp(out / "partition_surfaces.vtu").find("Name=\"surface_id\""), std::string::npos);
+  // Bad input: one line, non-zero, nothing written.
+  const fs::path none = fresh_dir("network_missing");
+  const Result bad = run("network /nonexistent.step -o " + none.string());
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_EQ(error_lines(bad.err).size(), 1u);
+  EXPECT_FALSE(fs::exists(none));
+}
+
 TEST(Cli, ModelsListsEveryBuiltinWithParameters) {
   const Result r = run("models");
   ASSERT_EQ(r.code, 0);
@@ -185,6 +210,12 @@ TEST(Cli, SameInputGivesSameFiles) {
     EXPECT_EQ(slurp(c / f), slurp(d / f)) << f;
   EXPECT_EQ(without_times(nlohmann::json::parse(slurp(c / "report.json"))),
             without_times(nlohmann::json::parse(slurp(d / "report.json"))));
+  // Stages 5–6 likewise.
+  const fs::path e = fresh_dir("det_e"), f = fresh_dir("det_f");
+  ASSERT_EQ(run("network builtin:half_disc -q -o " + e.string()).code, 0);
+  ASSERT_EQ(run("network builtin:half_disc -q -o " + f.string()).code, 0);
+  for (const char* n : {"network.vtu", "boundary_lines.vtu", "partition_surfaces.vtu"})
+    EXPECT_EQ(slurp(e / n), slurp(f / n)) << n;
 }
 
 TEST(Cli, UsageErrorsExitNonZero) {
