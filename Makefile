@@ -28,6 +28,7 @@ test: build
 bench: build
 	$(BUILD)/bench/bench_medial
 	$(BUILD)/bench/bench_fields
+	$(BUILD)/bench/bench_network
 
 clean:
 	rm -rf $(BUILD) out

@@ -5,3 +5,6 @@ target_compile_definitions(bench_medial PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_
 add_executable(bench_fields bench_fields.cpp)
 target_link_libraries(bench_fields PRIVATE mhx_app benchmark::benchmark)
 target_compile_definitions(bench_fields PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_executable(bench_network bench_network.cpp)
+target_link_libraries(bench_network PRIVATE mhx_app benchmark::benchmark)
+target_compile_definitions(bench_network PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -5,9 +5,6 @@
 
 #include "bench_models.h"
 
-#include <map>
-#include <memory>
-
 #include "crossfield/cross_field.h"
 #include "frames/medial_frames.h"
 #include "geometry/geometry.h"
@@ -18,22 +15,8 @@ using namespace mhx;
 
 namespace {
 
-struct Fixture : bench::LoadedModel {
-  medial::MedialObject medial;
-};
-
-const Fixture& fixture(const std::string& input, double spacing = 0.02) {
-  static std::map<std::pair<std::string, double>, Fixture> cache;
-  const auto key = std::make_pair(input, spacing);
-  auto it = cache.find(key);
-  if (it != cache.end()) return it->second;
-  Fixture& f = cache[key];
-  f.load(input);
-  medial::MedialParams p;
-  p.spacing = spacing;
-  f.medial = medial::compute_medial_object(f.model, *f.exact, p);
-  return f;
-}
+using Fixture = bench::MedialFixture;
+const Fixture& fixture(const std::string& input, double spacing = 0.02) { return bench::medial_fixture(input, spacing); }
 
 using bench::input_of;
 

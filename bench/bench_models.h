@@ -1,10 +1,12 @@
 // The models every benchmark measures, by index (the same six in each, for side-by-side tables).
 #pragma once
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "geometry/geometry.h"
+#include "medial/medial.h"
 
 namespace mhx::bench {
 
@@ -30,5 +32,22 @@ struct LoadedModel {
     exact = std::make_unique<geometry::ExactGeometry>(solid, model);
   }
 };
+
+/// A loaded model with its medial object at the given spacing, computed once per process.
+struct MedialFixture : LoadedModel {
+  medial::MedialObject medial;
+};
+inline const MedialFixture& medial_fixture(const std::string& input, double spacing = 0.02) {
+  static std::map<std::pair<std::string, double>, MedialFixture> cache;
+  const auto key = std::make_pair(input, spacing);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  MedialFixture& f = cache[key];
+  f.load(input);
+  medial::MedialParams p;
+  p.spacing = spacing;
+  f.medial = medial::compute_medial_object(f.model, *f.exact, p);
+  return f;
+}
 
 }  // namespace mhx::bench

@@ -198,7 +198,11 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
     ends[network::to_string(s.end)] = ends.value(network::to_string(s.end), 0) + 1;
     roots += s.parent < 0;
   }
+  nlohmann::json open = nlohmann::json::object();
+  for (const auto& s : net.streamlines)
+    if (s.end == network::LineEnd::Open) open[s.why] = open.value(s.why, 0) + 1;
   r["network"] = {{"streamlines", net.streamlines.size()},
+                  {"dangling_reasons", open},
                   {"roots", roots},
                   {"dangling", net.dangling},
                   {"fallback_seeds", net.fallback_seeds},

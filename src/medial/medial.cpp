@@ -355,6 +355,8 @@ MedialObject compute_medial_object(const geometry::BoundaryModel& model, const g
     const RefinerPool pool(model, exact, gens, params);
     remesh_sheets(mo, model, pool.all(), mo.spacing, ctx);
   }
+  const int dropped = make_sheets_oriented_manifold(mo);
+  if (dropped > 0) ctx.info("medial: left out " + std::to_string(dropped) + " triangles to make the sheets oriented manifolds");
   return mo;
 }
 

@@ -121,6 +121,10 @@ bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops
 void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const std::vector<const Refiner*>& refiners,
                    double h, const Context& ctx);
 
+/// Makes every sheet mesh an oriented manifold (each edge in at most two triangles, used in
+/// opposite directions), leaving out the fewest triangles it can. Returns how many it left out.
+int make_sheets_oriented_manifold(MedialObject& mo);
+
 /// Bare Delaunay triangulation of the sample points (for benchmarks); returns the cell count.
 std::size_t delaunay_cells(const std::vector<Sample>& samples);
 

@@ -120,6 +120,7 @@ class Tracer {
       queue_.pop_front();
       if (static_cast<int>(net_.streamlines.size()) > cap) {
         net_.streamlines[s.piece].end = LineEnd::Open;
+        net_.streamlines[s.piece].why = "too many pieces";
         continue;
       }
       trace(s);
@@ -483,6 +484,7 @@ class Tracer {
       if (try_join(piece, m, p, travelled)) return;
     }
     net_.streamlines[piece].end = LineEnd::Open;
+    net_.streamlines[piece].why = "longer than the limit";
   }
 
   /// The piece reached its surface's border at p going along dir: the boundary (radius → 0),
@@ -510,25 +512,42 @@ class Tracer {
         if (d < best_d) best_d = d, best_e = eid, best_x = a + t * ab;
       }
     }
-    if (!best_e.valid() || best_d > seam_distance) {
-      // Not a seam: the surface's mesh stops short of the boundary (its last ring of balls
-      // is still a little away from the convex edge), or it has a hole that is neither.
-      if (r < params_.boundary_band * mo_.spacing)
-        end_on_boundary(piece, dir);
-      else
-        net_.streamlines[piece].end = LineEnd::Open;
+    std::vector<MedialSurfaceId> next;
+    if (best_e.valid() && best_d <= seam_distance) {
+      next = mo_.edges[best_e.index()].surfaces;
+    } else if (r < params_.boundary_band * mo_.spacing) {
+      // The surface's mesh stops short of the boundary (its last ring of balls is still a
+      // little away from the convex edge).
+      end_on_boundary(piece, dir);
       return;
+    } else {
+      // A seam the medial stage did not keep as a medial edge: the surfaces that come this
+      // close here.
+      for (size_t k = 0; k < mo_.surfaces.size(); ++k) {
+        const MedialSurfaceId s2(static_cast<int>(k));
+        if (s2 == s || !has_field(s2)) continue;
+        const SurfacePoint q = closest_point(mesh(s2), p.x);
+        if (q.triangle >= 0 && (q.x - p.x).norm() <= seam_distance) next.push_back(s2);
+      }
+      best_x = p.x;
+      if (next.empty()) {
+        net_.streamlines[piece].end = LineEnd::Open;
+        net_.streamlines[piece].why = "a border away from every seam, far from the boundary";
+        return;
+      }
     }
     // A continuation that cannot get into its surface (it meets the border at once) stops
     // here rather than bouncing between the surfaces at a junction.
     if (net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
       net_.streamlines[piece].end = LineEnd::Open;
+      net_.streamlines[piece].why = "stuck at a seam (its continuation met the border at once)";
       return;
     }
     net_.streamlines[piece].end = LineEnd::MedialEdge;
-    net_.streamlines[piece].end_target = best_e.value;
+    net_.streamlines[piece].end_target = best_d <= seam_distance ? best_e.value : -1;
     const std::vector<int> assoc = net_.streamlines[piece].associated;
-    for (MedialSurfaceId s2 : mo_.edges[best_e.index()].surfaces) {
+    int joined_to = -1;
+    for (MedialSurfaceId s2 : next) {
       if (s2 == s) continue;
       std::vector<int> shared;
       for (int g : generators(s2))
@@ -541,11 +560,27 @@ class Tracer {
         net_.streamlines[id].associated = shared;
         push_point_raw(id, best_x, r);
         net_.streamlines[id].end = LineEnd::Open;
+        net_.streamlines[id].why = "continues into a surface without a cross field";
         continue;
       }
       const SurfaceMesh& m2 = mesh(s2);
       const SurfacePoint p2 = closest_point(m2, best_x);
       if (p2.triangle < 0 || (p2.x - best_x).norm() > seam_distance) continue;
+      // Crossing where a piece already crossed into s2 (a trace looping around a junction, or
+      // two reaching the same seam point) joins that piece instead of tracing it again.
+      const double near = std::max(params_.join_distance * r, m2.mean_edge);
+      int again = -1;
+      for (const auto& [x0, q] : crossings_[s2.value])
+        if ((x0 - p2.x).norm() < near) again = q;
+      if (again >= 0) {
+        joined_to = again;
+        continue;
+      }
+      if (generation(piece) >= kMaxGenerations) {
+        net_.streamlines[piece].end = LineEnd::Open;
+        net_.streamlines[piece].why = "too many seam crossings";
+        return;
+      }
       const auto& tri = m2.triangles[p2.triangle];
       Vec3 inward = (m2.positions[tri[0]] + m2.positions[tri[1]] + m2.positions[tri[2]]) / 3 - p2.x;
       const Vec3 n2 = m2.normal[p2.triangle];
@@ -565,13 +600,32 @@ class Tracer {
       net_.streamlines[piece].children.push_back(id);
       net_.streamlines[id].associated = shared;
       if (np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
+      crossings_[s2.value].emplace_back(p2.x, id);
       push_point(id, p2);
       // Go on from half an edge in (on the border, and at corners, the triangle is ambiguous).
       const SurfacePoint in = closest_point(m2, p2.x + 0.5 * m2.mean_edge * d2);
       push_point(id, in);
       queue_.push_back({id, in, d2});
     }
-    if (net_.streamlines[piece].children.empty()) net_.streamlines[piece].end = LineEnd::Open;
+    if (net_.streamlines[piece].children.empty()) {
+      if (joined_to >= 0) {
+        // Joined where the other piece entered: the line jumps onto it there.
+        const auto& other = net_.streamlines[joined_to];
+        push_point_raw(piece, other.polyline.front(), other.radius.front());
+        net_.streamlines[piece].end = LineEnd::Streamline;
+        net_.streamlines[piece].end_target = joined_to;
+      } else {
+        net_.streamlines[piece].end = LineEnd::Open;
+        net_.streamlines[piece].why = "no surface to continue into at the seam";
+      }
+    }
+  }
+
+  /// Number of medial-edge crossings from the piece's root to it.
+  int generation(int piece) const {
+    int g = 0;
+    for (int p = piece; net_.streamlines[p].parent >= 0; p = net_.streamlines[p].parent) ++g;
+    return g;
   }
 
   /// Ends the piece on the boundary. The surface's mesh stops where its balls are still a
@@ -646,6 +700,8 @@ class Tracer {
   std::map<std::pair<int, int>, int> gen_of_;
   std::map<std::pair<int, int>, int> singular_triangle_;  ///< (surface, triangle) → Type-2 line
   std::deque<Seed> queue_;
+  std::map<int, std::vector<std::pair<Vec3, int>>> crossings_;  ///< per surface: where pieces entered it
+  static constexpr int kMaxGenerations = 64;
   std::vector<std::vector<int>> triangles_;                ///< per piece, per point: its triangle (-1 unknown)
   LineNetwork net_;
 };

@@ -41,6 +41,7 @@ struct Streamline {
   LineEnd end = LineEnd::Open;
   int end_target = -1;             ///< see LineEnd
   std::vector<int> children;       ///< pieces continuing it (end == MedialEdge)
+  std::string why;                 ///< end == Open: why it could not go on
   double length() const;
 };
 

@@ -73,6 +73,27 @@ TEST_P(FieldsOnEveryModel, PoincareHopfHoldsOnEverySurface) {
   EXPECT_LT(run.crossfield.max_index_defect, 1e-9);
 }
 
+// Every sheet mesh is an oriented manifold now (stage 2 leaves out the triangles that are not),
+// so every surface gets a field; the one known exception is a fan sheet of s05o whose field
+// misses Poincaré–Hopf by one (its fan is still jagged after the folds are left out).
+TEST_P(FieldsOnEveryModel, EverySurfaceHasAField) {
+  const auto& run = fields_run(GetParam());
+  const bool s05o = GetParam().find("s05o_cube_sphere") != std::string::npos;
+  int failed = 0;
+  for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s) {
+    const auto& f = run.crossfield.surfaces[s];
+    failed += !f.failure.empty();
+    if (!s05o) EXPECT_EQ(f.failure, "") << "surface " << s;
+  }
+  if (s05o) EXPECT_LE(failed, 1);
+}
+
+// Sheet meshes leave stage 2 as oriented manifolds.
+TEST_P(FieldsOnEveryModel, SheetMeshesAreOrientedManifolds) {
+  const auto& mo = fields_run(GetParam()).medial.medial;
+  for (size_t s = 0; s < mo.surfaces.size(); ++s) EXPECT_TRUE(oriented_manifold(mo.surfaces[s])) << "surface " << s;
+}
+
 // Crosses are unit, tangent to their surface and orthogonal; fixed ones come from frames.
 TEST_P(FieldsOnEveryModel, CrossesAreTangentOrthonormal) {
   const auto& run = fields_run(GetParam());
