@@ -236,7 +236,12 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
       }
       int j = k;
       while (j + 1 < n && usable[j + 1] && q[j + 1] == q[k]) ++j;
-      if (j > k && q[k] != 0) {
+      double run_length = 0;
+      for (int m = k; m < j; ++m)
+        run_length += (mo.points[e.polyline[m + 1]].position - mo.points[e.polyline[m]].position).norm();
+      // A carried line spans a few samples at least; a run of two points next to a junction
+      // is the cross-section's noise there.
+      if (j > k + 1 && run_length >= 1.5 * mo.spacing && q[k] != 0) {
         SingularityLine line;
         line.type = SingularityType::Type1;
         line.index = q[k];

@@ -386,6 +386,8 @@ class Tracer {
     const auto* hit = grid_.nearest(sl.surface, p.x, r, [&](const PointGrid::Entry& e) {
       if (e.piece == piece) return false;
       const auto& other = net_.streamlines[e.piece];
+      if (e.piece < static_cast<int>(triangles_.size()) && other.polyline.size() == 1 && other.end == LineEnd::Streamline)
+        return false;  // a root found to be another line (join_arrival): its stub is gone
       // Siblings from the same singularity start together, and lines ending at it arrive
       // there: not a join near the start.
       const bool at_own = other.singularity == sl.singularity ||
@@ -429,6 +431,10 @@ class Tracer {
         continue;
       const Vec3 from = other.polyline[other.polyline.size() - 2] - other.polyline.back();
       if (from.norm() > 0 && from.normalized().dot(out) > std::cos(30 * kPi / 180)) {
+        // It is that line: this root keeps only the singular point, where the other ends.
+        sl.polyline.resize(1);
+        sl.radius.resize(1);
+        triangles_[piece].resize(1);
         sl.end = LineEnd::Streamline;
         sl.end_target = static_cast<int>(i);
         return true;
@@ -602,10 +608,32 @@ class Tracer {
       if (np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
       crossings_[s2.value].emplace_back(p2.x, id);
       push_point(id, p2);
-      // Go on from half an edge in (on the border, and at corners, the triangle is ambiguous).
-      const SurfacePoint in = closest_point(m2, p2.x + 0.5 * m2.mean_edge * d2);
+      // Go on from a little way in (on the border, and at corners, the triangle is ambiguous),
+      // along the field's branch nearest d2 that leads into the surface.
+      const auto& f2 = field_.surfaces[s2.index()];
+      SurfacePoint in = closest_point(m2, p2.x + 0.5 * m2.mean_edge * d2);
+      Vec3 go = d2;
+      bool found = false;
+      for (double k : {0.5, 1.0, 2.0}) {
+        in = closest_point(m2, p2.x + k * m2.mean_edge * d2);
+        const Vec3 c = cross_direction(m2, f2, in, d2);
+        const Vec3& nt = m2.normal[in.triangle];
+        const Vec3 c2 = nt.cross(c);
+        std::vector<Vec3> options{c, c2, Vec3(-c2), Vec3(-c)};
+        std::sort(options.begin(), options.end(), [&](const Vec3& a, const Vec3& b) { return a.dot(d2) > b.dot(d2); });
+        for (const Vec3& o : options) {
+          if (o.squaredNorm() == 0 || o.dot(d2) < 0) continue;
+          const Walk probe = walk(m2, in, o, m2.mean_edge);
+          if (!probe.border || probe.length >= 0.5 * m2.mean_edge) {
+            go = o;
+            found = true;
+            break;
+          }
+        }
+        if (found) break;
+      }
       push_point(id, in);
-      queue_.push_back({id, in, d2});
+      queue_.push_back({id, in, go});
     }
     if (net_.streamlines[piece].children.empty()) {
       if (joined_to >= 0) {
@@ -686,6 +714,23 @@ class Tracer {
       }
       for (size_t k = 1; k + 1 < pl.size(); ++k)
         if (triangles_[i][k] >= 0) sl.radius[k] = radius_at(m, {triangles_[i][k], pl[k]});
+    }
+    // A joined end goes where the line it joined now passes.
+    for (auto& sl : net_.streamlines) {
+      if (sl.end != LineEnd::Streamline || sl.end_target < 0 || sl.polyline.size() < 2) continue;
+      const auto& target = net_.streamlines[sl.end_target];
+      Vec3 best = sl.polyline.back();
+      double best_d = 1e300, best_r = sl.radius.back();
+      for (size_t k = 0; k < target.polyline.size(); ++k) {
+        const size_t k1 = std::min(k + 1, target.polyline.size() - 1);
+        const Vec3 a = target.polyline[k], ab = target.polyline[k1] - a;
+        const double t = ab.squaredNorm() > 0 ? std::clamp((sl.polyline.back() - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+        const Vec3 q = a + t * ab;
+        if ((q - sl.polyline.back()).norm() < best_d)
+          best_d = (q - sl.polyline.back()).norm(), best = q, best_r = (1 - t) * target.radius[k] + t * target.radius[k1];
+      }
+      sl.polyline.back() = best;
+      sl.radius.back() = best_r;
     }
   }
 

@@ -83,9 +83,13 @@ TEST_P(FieldsOnEveryModel, EverySurfaceHasAField) {
   for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s) {
     const auto& f = run.crossfield.surfaces[s];
     failed += !f.failure.empty();
-    if (!s05o) EXPECT_EQ(f.failure, "") << "surface " << s;
+    if (!s05o) {
+      EXPECT_EQ(f.failure, "") << "surface " << s;
+    }
   }
-  if (s05o) EXPECT_LE(failed, 1);
+  if (s05o) {
+    EXPECT_LE(failed, 1);
+  }
 }
 
 // Sheet meshes leave stage 2 as oriented manifolds.

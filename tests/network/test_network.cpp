@@ -40,7 +40,8 @@ const Cached& network_run(const std::string& input) {
 std::vector<std::string> network_inputs() {
   std::vector<std::string> in = test::builtin_specs();
   for (const char* m : {"s01o_cube.step", "s02o_prism.step", "s03o_pentagon.step", "s04o_tetrahedron.step",
-                        "s06o_dodecahedron.step"})
+                        "s05o_cube_sphere.step", "s06o_dodecahedron.step", "s07o_notch.step", "s09o_bridge.step",
+                        "s14o_cube_corner_sub_sphere.step"})
     in.push_back(test::model_path(std::string("hexme/") + m));
   return in;
 }
@@ -92,7 +93,8 @@ TEST_P(NetworkOnEveryModel, EveryStreamlineEndsSomewhereValid) {
         double nearest = 1e300;
         for (const auto& x : net.streamlines[s.end_target].polyline) nearest = std::min(nearest, (x - end).norm());
         // Joined where the two came within r/3 (the end point is on the other line, up to smoothing).
-        EXPECT_LT(nearest, 0.5 * mo.spacing) << "piece " << i;
+        EXPECT_LT(nearest, 0.5 * mo.spacing) << "piece " << i << " (" << s.polyline.size() << " points, parent "
+                                             << s.parent << ") joined " << s.end_target;
         break;
       }
       case LineEnd::MedialEdge:
@@ -163,9 +165,16 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
     if (bl.streamline < 0) continue;
     const auto& s = net.streamlines[bl.streamline];
     ASSERT_EQ(bl.points.size(), s.polyline.size());
-    for (size_t k = 0; k < bl.points.size(); ++k)
+    for (size_t k = 0; k < bl.points.size(); ++k) {
+      // The end on the boundary is extrapolated past the sheet's last ring of balls: there the
+      // line and its boundary line meet up to a quarter of the spacing.
+      if (k + 1 == bl.points.size() && s.end == LineEnd::Boundary) {
+        EXPECT_LT((bl.points[k] - s.polyline[k]).norm(), 0.25 * mo.spacing) << "streamline " << bl.streamline;
+        continue;
+      }
       EXPECT_NEAR((bl.points[k] - s.polyline[k]).norm(), s.radius[k], 0.02 * s.radius[k] + 0.1 * mo.spacing)
           << "streamline " << bl.streamline << " point " << k;
+    }
   }
   std::set<int> used;
   for (const auto& s : net.streamlines)
@@ -191,6 +200,20 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
                          });
+
+// The generic HexMe models not in the list above still have a few dangling ends, where the
+// medial stage leaves a gap: a sheet whose mesh stops short of its seam (i10o: 2), a seam whose
+// other sheets share no boundary entity with the trace (s10o: 1). This keeps them from growing
+// while they are worked on.
+TEST(NetworkKnownGaps, FewDanglingEndsLeft) {
+  const std::map<std::string, int> limit = {
+      {"s10o_cyl_cutsphere.step", 1}, {"i10o_simp.step", 2}};
+  for (const auto& [model, most] : limit) {
+    const auto& c = network_run(test::model_path("hexme/" + model));
+    EXPECT_LE(c.run.network.dangling, most) << model;
+    EXPECT_LE(c.run.partition.max_boundary_gap, 1e-3) << model;
+  }
+}
 
 // Paper Fig. 26: the thin half-disc plate's two negative singularities, 3 streamlines each; one
 // separatrix joins them, the other four reach the boundary: the mid-surface is cut into three
