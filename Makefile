@@ -19,7 +19,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/src/app/medialhex fields $(DEMO) -o out/demo
+	$(BUILD)/src/app/medialhex network $(DEMO) -o out/demo
 	@echo "open out/demo/*.vtu in ParaView; report: out/demo/report.json"
 
 test: build

@@ -188,7 +188,10 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
     for (size_t t = 0; t < s.triangles.size(); ++t) {
       if (f.index[t] == 0) continue;
       const MedialSurfaceId sid(static_cast<int>(si));
-      if (!face_face) {
+      // A sheet that kept its Voronoi-facet fans is jagged: its curvature sits at the fan
+      // vertices and shows up as singular triangles there. Its field is kept for the streamlines
+      // that cross it, its singular points are not trusted.
+      if (!face_face || !s.remeshed) {
         out.unused_points.emplace_back(sid, static_cast<int>(t));
         continue;
       }

@@ -41,7 +41,8 @@ struct SingularityParams {
 struct Singularities {
   std::vector<SingularityLine> lines;
   int positive = 0, negative = 0, type1 = 0, type2 = 0;  ///< counts over `lines`
-  /// Singular triangles not turned into lines (on surfaces not between two faces): surface, triangle.
+  /// Singular triangles not turned into lines (on surfaces not between two faces, or that kept
+  /// their Voronoi-facet mesh): surface, triangle.
   std::vector<std::pair<MedialSurfaceId, int>> unused_points;
 };
 
