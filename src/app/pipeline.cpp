@@ -211,13 +211,22 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
   Stopwatch t_part;
   ctx.report("partition", 0);
   run.partition = partition::build_partition(mo, run.fields.singularities, net, b, exact);
-  r["time"]["partition_s"] = t_part.seconds();
   int surfaces = 0;
-  for (const auto& ps : run.partition.surfaces) surfaces += !ps.triangles.empty();
+  std::vector<geometry::RuledStrip> strips;
+  for (const auto& ps : run.partition.surfaces) {
+    surfaces += !ps.triangles.empty();
+    for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id});
+  }
+  int skipped = 0;
+  run.partition_faces = geometry::make_ruled_faces(strips, &skipped);
+  r["time"]["partition_s"] = t_part.seconds();
   r["partition"] = {{"surfaces", surfaces},
                     {"boundary_lines", run.partition.boundary_lines.size()},
                     {"max_boundary_gap", run.partition.max_boundary_gap},
-                    {"missing_feet", run.partition.missing_feet}};
+                    {"missing_feet", run.partition.missing_feet},
+                    {"faces", run.partition_faces.size()},
+                    {"invalid_faces", run.partition_faces.invalid()},
+                    {"skipped_strips", skipped}};
   return run;
 }
 
@@ -229,6 +238,7 @@ nlohmann::json network_command(const std::string& input, const std::string& outd
     io::write_medial_files(dir, f.medial.boundary, f.medial.medial);
     io::write_fields_files(dir, f.medial.medial, f.frames, f.crossfield, f.singularities);
     io::write_network_files(dir, f.singularities, run.network, run.partition);
+    run.partition_faces.write_brep(dir / "partition_surfaces.brep");
   });
   return run.report();
 }

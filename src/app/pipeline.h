@@ -13,6 +13,7 @@
 #include "network/singularities.h"
 #include "network/streamlines.h"
 #include "partition/partition.h"
+#include "geometry/ruled_faces.h"
 
 namespace mhx::app {
 
@@ -65,6 +66,7 @@ struct NetworkRun {
   FieldsRun fields;
   network::LineNetwork network;
   partition::Partition partition;
+  geometry::FaceSet partition_faces;   ///< the partition surfaces' strips as OpenCASCADE ruled faces
   nlohmann::json& report() { return fields.report(); }
 };
 

@@ -63,6 +63,7 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
       auto& ps = out.surfaces[bl.partition];
       if (ps.singularity < 0) ps.singularity = bl.singularity;
       add_strip(ps, line_kept, bl.points, tiny);
+      ps.strips.push_back({line_kept, bl.points});
     }
     out.boundary_lines.push_back(std::move(bl));
   };

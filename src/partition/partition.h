@@ -27,6 +27,12 @@ struct BoundaryLine {
   std::vector<Vec3> points;     ///< feet, one per point of the medial line
 };
 
+/// \brief A ruled piece of a partition surface: point i of `line` (a medial line) is joined to
+/// point i of `feet` (its boundary line) by a straight segment.
+struct Strip {
+  std::vector<Vec3> line, feet;
+};
+
 /// \brief One partition surface as a triangle mesh (strips, not welded to each other).
 struct PartitionSurface {
   int id = -1;                                 ///< partition id (LineNetwork)
@@ -34,6 +40,7 @@ struct PartitionSurface {
   std::vector<Vec3> points;                    ///< #P
   std::vector<std::array<int, 3>> triangles;   ///< #T indices into points
   double area = 0;
+  std::vector<Strip> strips;                   ///< the ruled pieces it is made of
 };
 
 struct Partition {

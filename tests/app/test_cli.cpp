@@ -124,12 +124,14 @@ TEST(Cli, NetworkWritesFilesAndReportKeys) {
   const Result r = run("network builtin:short_prism:n=5 -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"medial_surfaces.vtu", "crosses.vtu", "singularity_lines.vtu", "network.vtu",
-                        "boundary_lines.vtu", "partition_surfaces.vtu", "report.json"})
+                        "boundary_lines.vtu", "partition_surfaces.vtu", "partition_surfaces.brep", "report.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_EQ(rep["network"]["streamlines"].get<int>() >= 5, true);
   EXPECT_EQ(rep["network"]["dangling"], 0);
   EXPECT_EQ(rep["partition"]["surfaces"], 5);  // one per streamline of the positive singularity
+  EXPECT_EQ(rep["partition"]["invalid_faces"], 0);
+  EXPECT_GE(rep["partition"]["faces"].get<int>(), 5);
   EXPECT_LE(rep["partition"]["max_boundary_gap"].get<double>(), 1e-3);
   for (const char* k : {"network_s", "partition_s"}) EXPECT_TRUE(rep["time"].contains(k)) << k;
   const std::string net = slurp(out / "network.vtu");

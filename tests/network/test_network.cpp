@@ -176,6 +176,15 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
           << "streamline " << bl.streamline << " point " << k;
     }
   }
+  // The same strips as OpenCASCADE ruled faces: all valid, the same area as the meshes (up to
+  // chords against smooth curves through the same points, and twisted quads split in two).
+  const auto& faces = c.run.partition_faces;
+  EXPECT_EQ(faces.invalid(), 0);
+  double mesh_area = 0;
+  std::size_t strips = 0;
+  for (const auto& ps : part.surfaces) mesh_area += ps.area, strips += ps.strips.size();
+  EXPECT_EQ(faces.size(), strips);
+  EXPECT_NEAR(faces.area(), mesh_area, 0.03 * mesh_area + 1e-12);
   std::set<int> used;
   for (const auto& s : net.streamlines)
     if (s.partition >= 0) used.insert(s.partition);

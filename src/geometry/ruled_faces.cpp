@@ -1,0 +1,122 @@
+// Ruled OpenCASCADE faces between pairs of polylines.
+#include "geometry/ruled_faces.h"
+
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepFill.hxx>
+#include <BRepGProp.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <GProp_GProps.hxx>
+#include <GeomAPI_PointsToBSpline.hxx>
+#include <Geom_BSplineCurve.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array1OfPnt.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <stdexcept>
+
+namespace mhx::geometry {
+
+struct FaceSetImpl {
+  std::vector<TopoDS_Face> faces;
+  std::vector<int> ids;
+};
+
+FaceSet::FaceSet() : impl_(std::make_shared<FaceSetImpl>()) {}
+FaceSet::FaceSet(std::shared_ptr<const FaceSetImpl> impl) : impl_(std::move(impl)) {}
+std::size_t FaceSet::size() const { return impl_->faces.size(); }
+int FaceSet::id(std::size_t i) const { return impl_->ids[i]; }
+
+int FaceSet::invalid() const {
+  int bad = 0;
+  for (const auto& f : impl_->faces) bad += !BRepCheck_Analyzer(f).IsValid();
+  return bad;
+}
+
+double FaceSet::area() const {
+  double a = 0;
+  for (const auto& f : impl_->faces) {
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(f, props);
+    a += props.Mass();
+  }
+  return a;
+}
+
+void FaceSet::write_brep(const std::filesystem::path& path) const {
+  BRep_Builder builder;
+  TopoDS_Compound compound;
+  builder.MakeCompound(compound);
+  for (const auto& f : impl_->faces) builder.Add(compound, f);
+  if (!BRepTools::Write(compound, path.string().c_str())) throw std::runtime_error("cannot write " + path.string());
+}
+
+namespace {
+
+/// A B-spline edge through the polyline at the given parameters; null if it gives none.
+TopoDS_Edge spline_edge(const std::vector<Eigen::Vector3d>& pts, const TColStd_Array1OfReal& params, double tol) {
+  TColgp_Array1OfPnt arr(1, static_cast<int>(pts.size()));
+  double extent = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    arr.SetValue(static_cast<int>(i) + 1, gp_Pnt(pts[i].x(), pts[i].y(), pts[i].z()));
+    if (i > 0) extent = std::max(extent, (pts[i] - pts[0]).norm());
+  }
+  if (!(extent > tol)) return {};  // a point, not a curve
+  const int degree = std::min<int>(3, static_cast<int>(pts.size()) - 1);
+  GeomAPI_PointsToBSpline fit(arr, params, 1, degree, GeomAbs_C0, tol);
+  if (!fit.IsDone()) return {};
+  BRepBuilderAPI_MakeEdge edge(fit.Curve());
+  return edge.IsDone() ? edge.Edge() : TopoDS_Edge();
+}
+
+}  // namespace
+
+FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped) {
+  auto impl = std::make_shared<FaceSetImpl>();
+  int skip = 0;
+  for (const auto& s : strips) {
+    if (s.a.size() < 2 || s.a.size() != s.b.size()) {
+      ++skip;
+      continue;
+    }
+    // Both curves take the medial line's chord-length parameters, so that the rulings join
+    // corresponding points (a boundary line may stand still where the medial line moves).
+    double length = 0;
+    for (size_t i = 1; i < s.a.size(); ++i) length += (s.a[i] - s.a[i - 1]).norm();
+    const double tol = std::max(1e-9, 1e-6 * length);
+    if (!(length > tol)) {
+      ++skip;
+      continue;
+    }
+    TColStd_Array1OfReal params(1, static_cast<int>(s.a.size()));
+    double t = 0;
+    for (size_t i = 0; i < s.a.size(); ++i) {
+      if (i > 0) t += std::max((s.a[i] - s.a[i - 1]).norm() / length, 1e-9);
+      params.SetValue(static_cast<int>(i) + 1, t);
+    }
+    try {
+      const TopoDS_Edge ea = spline_edge(s.a, params, tol), eb = spline_edge(s.b, params, tol);
+      if (ea.IsNull() || eb.IsNull()) {
+        ++skip;
+        continue;
+      }
+      const TopoDS_Face f = BRepFill::Face(ea, eb);
+      if (f.IsNull()) {
+        ++skip;
+        continue;
+      }
+      impl->faces.push_back(f);
+      impl->ids.push_back(s.id);
+    } catch (const Standard_Failure&) {
+      ++skip;
+    }
+  }
+  if (skipped) *skipped = skip;
+  return FaceSet(impl);
+}
+
+}  // namespace mhx::geometry

@@ -1,0 +1,46 @@
+// Partition surfaces as OpenCASCADE faces (for the decomposition stage): each strip between a
+// medial line and its boundary line becomes a ruled face between B-spline curves through the
+// two polylines. OpenCASCADE stays in the .cpp.
+#pragma once
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mhx::geometry {
+
+/// \brief Two polylines with the same number of points; point i of one is ruled to point i of
+/// the other.
+struct RuledStrip {
+  std::vector<Eigen::Vector3d> a, b;
+  int id = -1;  ///< caller's id (the partition surface it belongs to)
+};
+
+struct FaceSetImpl;
+
+/// \brief A set of OpenCASCADE faces, each with the id of the strip it came from. Opaque
+/// handle (copies share the faces).
+class FaceSet {
+ public:
+  FaceSet();
+  explicit FaceSet(std::shared_ptr<const FaceSetImpl> impl);
+  const FaceSetImpl& impl() const { return *impl_; }
+  std::size_t size() const;
+  int id(std::size_t i) const;
+  /// Faces that BRepCheck_Analyzer finds invalid.
+  int invalid() const;
+  /// Total area (BRepGProp) of the faces.
+  double area() const;
+  /// Writes the faces as one compound in BREP format. Throws std::runtime_error on failure.
+  void write_brep(const std::filesystem::path& path) const;
+
+ private:
+  std::shared_ptr<const FaceSetImpl> impl_;
+};
+
+/// \brief One ruled face per strip; strips that give no face (too short, degenerate) are
+/// skipped and counted in `skipped`.
+FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped = nullptr);
+
+}  // namespace mhx::geometry
