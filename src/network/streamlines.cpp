@@ -456,6 +456,7 @@ class Tracer {
     if (join_arrival(piece)) return;
     if (try_join(piece, m, p, travelled)) return;
     const double max_length = params_.max_length * model_.diagonal;
+    int short_steps = 0;
     while (travelled < max_length) {
       Vec3 d1 = cross_direction(m, f, p, dir);
       if (d1.squaredNorm() == 0) d1 = dir;
@@ -466,7 +467,13 @@ class Tracer {
         if (d2.squaredNorm() > 0 && d2.dot(d1) > 0) d = (d1 + d2).normalized();
       }
       const Walk w = walk(m, p, d, h);
-      if (w.length <= 1e-12 * h && !w.border) break;  // stuck
+      // Stuck: a walk that gets nowhere, or many in a row that get almost nowhere.
+      short_steps = w.length < 0.01 * h ? short_steps + 1 : 0;
+      if ((w.length <= 1e-12 * h || short_steps > 20) && !w.border) {
+        net_.streamlines[piece].end = LineEnd::Open;
+        net_.streamlines[piece].why = "stuck (the walk on the surface makes no progress)";
+        return;
+      }
       p = w.end;
       dir = w.direction;
       travelled += w.length;

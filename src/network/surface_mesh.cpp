@@ -112,7 +112,8 @@ Walk walk(const SurfaceMesh& m, const SurfacePoint& p, Vec3 dir, double length) 
   Vec3 x = p.x;
   double left = length;
   int previous = -1;
-  for (int guard = 0; guard < 100000 && left > 0; ++guard) {
+  int idle = 0;  // crossings in a row that moved nowhere (circling a vertex)
+  for (int guard = 0; guard < 100000 && left > 0 && idle < 16; ++guard) {
     const Vec3& n = m.normal[t];
     dir -= dir.dot(n) * n;
     if (!(dir.norm() > 1e-14)) break;
@@ -136,6 +137,7 @@ Walk walk(const SurfaceMesh& m, const SurfacePoint& p, Vec3 dir, double length) 
     x += s_exit * dir;
     out.length += s_exit;
     left -= s_exit;
+    idle = s_exit < 1e-12 * std::max(1.0, m.mean_edge) ? idle + 1 : 0;
     const int k = (j_exit + 1) % 3;  // the edge opposite corner j_exit runs from corner j+1 to j+2
     const int next = m.neighbour[t][k];
     if (next < 0 || m.normal[next].squaredNorm() == 0) {
