@@ -224,6 +224,7 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
                     {"boundary_lines", run.partition.boundary_lines.size()},
                     {"max_boundary_gap", run.partition.max_boundary_gap},
                     {"missing_feet", run.partition.missing_feet},
+                    {"crossing_pairs", run.partition.crossings.size()},
                     {"faces", run.partition_faces.size()},
                     {"invalid_faces", run.partition_faces.invalid()},
                     {"skipped_strips", skipped}};

@@ -2,6 +2,10 @@
 #include "partition/partition.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <unordered_map>
 
 #include "network/lookup.h"
 
@@ -34,7 +38,67 @@ void add_strip(PartitionSurface& ps, const std::vector<Vec3>& line, const std::v
   }
 }
 
+/// Whether segment pq pierces triangle abc: p and q strictly on opposite sides of its plane
+/// and the crossing point strictly inside it (margins relative to the sizes involved).
+bool pierces(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double area2 = n.norm();
+  if (!(area2 > 0)) return false;
+  const Vec3 u = n / area2;
+  const double dp = (p - a).dot(u), dq = (q - a).dot(u);
+  const double margin = 1e-6 * std::max((q - p).norm(), std::sqrt(area2));
+  if (!((dp > margin && dq < -margin) || (dp < -margin && dq > margin))) return false;
+  const Vec3 x = p + (dp / (dp - dq)) * (q - p);
+  const double w0 = (c - b).cross(x - b).dot(n) / (area2 * area2);
+  const double w1 = (a - c).cross(x - c).dot(n) / (area2 * area2);
+  const double w2 = 1 - w0 - w1;
+  const double inside = 1e-3;  // keep off the edges: surfaces meet along shared lines
+  return w0 > inside && w1 > inside && w2 > inside;
+}
+
 }  // namespace
+
+std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurface>& surfaces, double cell) {
+  struct Tri {
+    int surface;
+    Vec3 v[3];
+  };
+  std::vector<Tri> tris;
+  for (const auto& ps : surfaces)
+    for (const auto& t : ps.triangles) tris.push_back({ps.id, {ps.points[t[0]], ps.points[t[1]], ps.points[t[2]]}});
+  auto key = [](int i, int j, int k) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) * 73856093u) ^
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(j)) * 19349663u) ^
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k)) * 83492791u);
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  auto cells_of = [&](const Tri& t, auto fn) {
+    Vec3 lo = t.v[0].cwiseMin(t.v[1]).cwiseMin(t.v[2]), hi = t.v[0].cwiseMax(t.v[1]).cwiseMax(t.v[2]);
+    const Eigen::Vector3i a = (lo / cell).array().floor().cast<int>(), b = (hi / cell).array().floor().cast<int>();
+    for (int i = a.x(); i <= b.x(); ++i)
+      for (int j = a.y(); j <= b.y(); ++j)
+        for (int k = a.z(); k <= b.z(); ++k) fn(key(i, j, k));
+  };
+  for (size_t t = 0; t < tris.size(); ++t) cells_of(tris[t], [&](std::uint64_t k) { grid[k].push_back(static_cast<int>(t)); });
+  std::set<std::pair<int, int>> out;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    std::set<int> near;
+    cells_of(tris[t], [&](std::uint64_t k) {
+      for (int u : grid[k])
+        if (tris[u].surface != tris[t].surface) near.insert(u);
+    });
+    for (int u : near) {
+      const auto key2 = std::minmax(tris[t].surface, tris[u].surface);
+      if (out.count(key2)) continue;
+      for (int e = 0; e < 3; ++e)
+        if (pierces(tris[t].v[e], tris[t].v[(e + 1) % 3], tris[u].v[0], tris[u].v[1], tris[u].v[2])) {
+          out.insert(key2);
+          break;
+        }
+    }
+  }
+  return {out.begin(), out.end()};
+}
 
 Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,
                           const network::LineNetwork& net, const geometry::BoundaryModel& model,
@@ -94,6 +158,7 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
   for (const auto& bl : out.boundary_lines)
     for (const Vec3& x : bl.points)
       out.max_boundary_gap = std::max(out.max_boundary_gap, exact.distance_to_boundary_fast(x) / model.diagonal);
+  out.crossings = find_crossings(out.surfaces, std::max(mo.spacing, model.diagonal / 128));
   return out;
 }
 

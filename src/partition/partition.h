@@ -49,7 +49,14 @@ struct Partition {
   /// max over boundary-line points of their distance to the solid's boundary / diagonal
   double max_boundary_gap = 0;
   int missing_feet = 0;                        ///< points of medial lines with no foot on their generator
+  /// Pairs of partition surfaces that cross: an edge of one's triangles pierces the inside of
+  /// the other's (meeting along shared lines, or touching, does not count).
+  std::vector<std::pair<int, int>> crossings;
 };
+
+/// \brief Pairs (id, id) of surfaces whose triangles cross: an edge of one pierces the inside of
+/// a triangle of the other (away from its edges). `cell`: grid size for the search.
+std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurface>& surfaces, double cell);
 
 /// \brief Boundary lines and partition surfaces of a line network.
 Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,

@@ -10,6 +10,7 @@
 
 #include "network/lookup.h"
 #include "network/surface_mesh.h"
+#include "partition/partition.h"
 #include "test_support.h"
 
 using namespace mhx;
@@ -288,5 +289,35 @@ TEST(NetworkPaperCases, LongPrismPartitionSurfacesSpanTheLength) {
       const auto& ps = c.run.partition.surfaces.at(pid);
       EXPECT_NEAR(ps.area, inradius * length, 0.03 * inradius * length) << spec << " generator " << g;
     }
+  }
+}
+
+// The crossing check itself: two perpendicular strips through each other cross; two that meet
+// along a shared line, or touch at an edge, do not.
+TEST(PartitionCrossings, PiercingCountsSharedLinesDoNot) {
+  auto strip = [](int id, Eigen::Vector3d a0, Eigen::Vector3d a1, Eigen::Vector3d b0, Eigen::Vector3d b1) {
+    partition::PartitionSurface ps;
+    ps.id = id;
+    ps.points = {a0, a1, b1, b0};
+    ps.triangles = {{0, 1, 2}, {0, 2, 3}};
+    return ps;
+  };
+  using V = Eigen::Vector3d;
+  const auto xz = strip(0, V(-1, 0, -1), V(1, 0, -1), V(-1, 0, 1), V(1, 0, 1));    // the plane y = 0
+  const auto yz = strip(1, V(0.1, -1, -0.7), V(0.1, 1.5, -0.7), V(0.1, -1, 0.6), V(0.1, 1.5, 0.6));  // through it
+  const auto half = strip(2, V(0, 0, -1), V(0, 1, -1), V(0, 0, 1), V(0, 1, 1));   // x = 0, from y = 0 on
+  const auto beside = strip(3, V(2, 0, -1), V(3, 0, -1), V(2, 0, 1), V(3, 0, 1));  // apart
+  EXPECT_EQ(partition::find_crossings({xz, yz}, 0.5).size(), 1u);
+  EXPECT_EQ(partition::find_crossings({xz, half}, 0.5).size(), 0u);   // meets y = 0 along its edge
+  EXPECT_EQ(partition::find_crossings({yz, beside}, 0.5).size(), 0u);
+  EXPECT_EQ(partition::find_crossings({xz, beside}, 0.5).size(), 0u);
+}
+
+// On the paper's cases the partition surfaces meet only along shared lines.
+TEST(NetworkPaperCases, PartitionSurfacesDoNotCross) {
+  for (const char* spec : {"builtin:short_prism", "builtin:short_prism:n=5", "builtin:long_prism",
+                           "builtin:long_prism:n=5", "builtin:half_disc", "builtin:disc", "builtin:plate_holes"}) {
+    const auto& c = network_run(spec);
+    EXPECT_TRUE(c.run.partition.crossings.empty()) << spec << ": " << c.run.partition.crossings.size() << " pairs";
   }
 }
