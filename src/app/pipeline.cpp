@@ -165,7 +165,8 @@ FieldsRun run_fields(const std::string& input, const FieldsOptions& options, con
                         {"negative", sg.negative},
                         {"type1", sg.type1},
                         {"type2", sg.type2},
-                        {"unused_points", sg.unused_points.size()}};
+                        {"unused_points", sg.unused_points.size()},
+                        {"merged_triangles", sg.merged_triangles}};
   return run;
 }
 

@@ -66,8 +66,10 @@ TopoDS_Edge spline_edge(const std::vector<Eigen::Vector3d>& pts, const TColStd_A
     if (i > 0) extent = std::max(extent, (pts[i] - pts[0]).norm());
   }
   if (!(extent > tol)) return {};  // a point, not a curve
-  const int degree = std::min<int>(3, static_cast<int>(pts.size()) - 1);
-  GeomAPI_PointsToBSpline fit(arr, params, 1, degree, GeomAbs_C0, tol);
+  // Degree 1 through every point: no overshoot where a boundary line moves fast while its
+  // medial line moves slowly; the ruled face between two such curves with the same knots is
+  // the strip's bilinear quads.
+  GeomAPI_PointsToBSpline fit(arr, params, 1, 1, GeomAbs_C0, tol);
   if (!fit.IsDone()) return {};
   BRepBuilderAPI_MakeEdge edge(fit.Curve());
   return edge.IsDone() ? edge.Edge() : TopoDS_Edge();

@@ -1,6 +1,6 @@
 // Partition surfaces as OpenCASCADE faces (for the decomposition stage): each strip between a
-// medial line and its boundary line becomes a ruled face between B-spline curves through the
-// two polylines. OpenCASCADE stays in the .cpp.
+// medial line and its boundary line becomes a ruled face between degree-1 B-spline curves
+// through the two polylines (sharing the medial line's parameters). OpenCASCADE stays in the .cpp.
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>

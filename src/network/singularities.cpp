@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -185,9 +186,15 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
     const bool face_face = s.generators[0] >= 0 && s.generators[1] >= 0 &&
                            mo.generators[s.generators[0]].kind == EntityKind::Face &&
                            mo.generators[s.generators[1]].kind == EntityKind::Face;
+    const MedialSurfaceId sid(static_cast<int>(si));
+    auto centroid = [&](int t) {
+      const auto& tri = s.triangles[t];
+      return Vec3((mo.points[s.points[tri[0]]].position + mo.points[s.points[tri[1]]].position +
+                   mo.points[s.points[tri[2]]].position) / 3);
+    };
+    std::vector<int> singular;
     for (size_t t = 0; t < s.triangles.size(); ++t) {
       if (f.index[t] == 0) continue;
-      const MedialSurfaceId sid(static_cast<int>(si));
       // A sheet that kept its Voronoi-facet fans is jagged: its curvature sits at the fan
       // vertices and shows up as singular triangles there. Its field is kept for the streamlines
       // that cross it, its singular points are not trusted.
@@ -195,16 +202,42 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
         out.unused_points.emplace_back(sid, static_cast<int>(t));
         continue;
       }
-      const auto& tri = s.triangles[t];
-      const Vec3 c = (mo.points[s.points[tri[0]]].position + mo.points[s.points[tri[1]]].position +
-                      mo.points[s.points[tri[2]]].position) / 3;
+      singular.push_back(static_cast<int>(t));
+    }
+    // Singular triangles closer than the sample spacing are one singular region (a field that
+    // turns within a few triangles, e.g. next to a curved face): its net index is one
+    // singularity, at its triangle nearest the region's centre; a region whose indices cancel
+    // has none. The indices' sum, so Poincaré–Hopf, is unchanged.
+    std::vector<int> cluster(singular.size());
+    for (size_t i = 0; i < singular.size(); ++i) cluster[i] = static_cast<int>(i);
+    std::function<int(int)> find = [&](int i) { return cluster[i] == i ? i : cluster[i] = find(cluster[i]); };
+    for (size_t i = 0; i < singular.size(); ++i)
+      for (size_t j = i + 1; j < singular.size(); ++j)
+        if ((centroid(singular[i]) - centroid(singular[j])).norm() < mo.spacing)
+          cluster[find(static_cast<int>(i))] = find(static_cast<int>(j));
+    std::map<int, std::vector<int>> regions;
+    for (size_t i = 0; i < singular.size(); ++i) regions[find(static_cast<int>(i))].push_back(singular[i]);
+    for (const auto& [root, members] : regions) {
+      int index = 0;
+      Vec3 mean = Vec3::Zero();
+      for (int t : members) index += f.index[t], mean += centroid(t) / static_cast<double>(members.size());
+      if (members.size() > 1) out.merged_triangles += static_cast<int>(members.size());
+      if (index == 0) continue;
+      int t = members.front();
+      double extent = 0;
+      for (int u : members) {
+        if ((centroid(u) - mean).norm() < (centroid(t) - mean).norm()) t = u;
+        extent = std::max(extent, (centroid(u) - mean).norm());
+      }
+      const Vec3 c = centroid(t);
       const auto fa = foot_on_generator(mo.generators[s.generators[0]], exact, c);
       const auto fb = foot_on_generator(mo.generators[s.generators[1]], exact, c);
       SingularityLine line;
       line.type = SingularityType::Type2;
-      line.index = f.index[t];
+      line.index = index;
       line.surface = sid;
-      line.triangle = static_cast<int>(t);
+      line.triangle = t;
+      line.extent = extent;
       if (fa) line.polyline.push_back(*fa);
       line.polyline.push_back(c);
       if (fb) line.polyline.push_back(*fb);

@@ -28,6 +28,7 @@ struct SingularityLine {
   MedialSurfaceId surface;          ///< the surface it crosses (Type-2) or lies on (entering Type-1)
   MedialEdgeId edge;                ///< the medial edge carrying it or where it enters (Type-1)
   int triangle = -1;                ///< Type-2: the singular triangle of `surface`
+  double extent = 0;                ///< Type-2: radius of the singular region it stands for (0: one triangle)
   bool positive() const { return index < 0; }
 };
 
@@ -44,6 +45,9 @@ struct Singularities {
   /// Singular triangles not turned into lines (on surfaces not between two faces, or that kept
   /// their Voronoi-facet mesh): surface, triangle.
   std::vector<std::pair<MedialSurfaceId, int>> unused_points;
+  /// Singular triangles in regions of several (closer than the spacing), each region made one
+  /// singularity of its net index, or none if it cancels.
+  int merged_triangles = 0;
 };
 
 /// \brief How the frames of one medial point turn about a line of direction `tangent` (paper

@@ -201,7 +201,7 @@ class Tracer {
     net_.seeded_ends[l] = 1;
     const Vec3 e1 = (m.positions[tri[1]] - m.positions[tri[0]]).normalized();
     const Vec3 e2 = n.cross(e1);
-    const double rho = 1.5 * m.mean_edge;
+    const double rho = 1.5 * m.mean_edge + line.extent;
     constexpr int kSamples = 144;
     std::vector<double> g(kSamples, 1e300);
     std::vector<Walk> w(kSamples);
