@@ -4,6 +4,7 @@
 
 #include "frames/medial_frames.h"
 #include "network/lookup.h"
+#include "network/surface_mesh.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -47,87 +48,26 @@ double twist(const Eigen::Matrix3d& from, const Eigen::Matrix3d& to, const Vec3&
   return aa.angle() * aa.axis().dot(tau);
 }
 
-/// Walks along the cross field of one surface from a start point, choosing at each step the
-/// cross direction closest to the previous one; stops on the border, at a singular triangle,
-/// or after `max_length`.
-std::vector<Vec3> trace_cross_field(const medial::MedialObject& mo, const medial::MedialSurface& s,
-                                    const crossfield::SurfaceCrossField& f, const Vec3& start, Vec3 dir,
-                                    double step, double max_length) {
-  auto pos = [&](int i) -> const Vec3& { return mo.points[s.points[i]].position; };
-  const int nt = static_cast<int>(s.triangles.size());
-  std::map<std::pair<int, int>, std::vector<int>> edge_tris;
-  for (int t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
-      edge_tris[{std::min(a, b), std::max(a, b)}].push_back(t);
-    }
-  auto barycentric = [&](int t, const Vec3& x) {
-    const auto& tri = s.triangles[t];
-    const Vec3 a = pos(tri[0]), b = pos(tri[1]), c = pos(tri[2]);
-    const Vec3 n = (b - a).cross(c - a);
-    const double area = n.squaredNorm();
-    Eigen::Vector3d w;
-    if (!(area > 0)) return Eigen::Vector3d(-1e300, -1e300, -1e300);  // zero area: never contains x
-    w[0] = (c - b).cross(x - b).dot(n) / area;
-    w[1] = (a - c).cross(x - c).dot(n) / area;
-    w[2] = 1 - w[0] - w[1];
-    return w;
-  };
-  // Start in the triangle nearest to `start`.
-  int cur = 0;
-  double best = 1e300;
-  for (int t = 0; t < nt; ++t) {
-    const auto& tri = s.triangles[t];
-    const double d = ((pos(tri[0]) + pos(tri[1]) + pos(tri[2])) / 3 - start).norm();
-    if (d < best) best = d, cur = t;
-  }
-  // Steps of half the mean edge length, so that each lands within two rings of triangles.
-  double mean_edge = 0;
-  for (const auto& [e, ts] : edge_tris) mean_edge += (pos(e.first) - pos(e.second)).norm();
-  mean_edge /= std::max<std::size_t>(1, edge_tris.size());
-  step = std::min(step, 0.5 * mean_edge);
+/// Walks along the cross field of one surface from the point nearest `start`, with Heun steps
+/// on the surface (cross_field_step) along the branch nearest the previous direction; stops on the
+/// border, at a singular triangle, or after `max_length`.
+std::vector<Vec3> trace_cross_field(const SurfaceMesh& m, const crossfield::SurfaceCrossField& f, const Vec3& start,
+                                    Vec3 dir, double step, double max_length) {
+  SurfacePoint p = closest_point(m, start);
+  if (p.triangle < 0) return {start};
+  step = std::min(step, 0.5 * m.mean_edge);
   if (!(step > 0)) return {start};
   std::vector<Vec3> line{start};
-  Vec3 x = start;
-  for (double length = 0; length < max_length; length += step) {
-    const auto& tri = s.triangles[cur];
-    Vec3 d = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const auto cr = f.cross(tri[k]);
-      Vec3 bestd = cr[0];
-      for (const Vec3& c : {cr[0], Vec3(-cr[0]), cr[1], Vec3(-cr[1])})
-        if (c.dot(dir) > bestd.dot(dir)) bestd = c;
-      d += bestd;
-    }
-    if (d.norm() == 0) break;
-    dir = d.normalized();
-    const Vec3 next = x + step * dir;
-    // Locate `next` among the current triangle and its neighbours (two rings).
-    std::set<int> ring{cur};
-    for (int pass = 0; pass < 2; ++pass) {
-      std::set<int> grown = ring;
-      for (int t : ring)
-        for (int k = 0; k < 3; ++k) {
-          const int a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
-          for (int u : edge_tris[{std::min(a, b), std::max(a, b)}]) grown.insert(u);
-        }
-      ring = grown;
-    }
-    int found = -1;
-    double found_min = -1e300;
-    for (int t : ring) {
-      const Eigen::Vector3d w = barycentric(t, next);
-      const double m = w.minCoeff();
-      if (m > found_min) found_min = m, found = t;
-    }
-    if (found < 0 || found_min < -1e-3) {  // left the surface through its border
-      line.push_back(next);
-      break;
-    }
-    x = next;
-    cur = found;
-    line.push_back(x);
-    if (f.index[cur] != 0) break;  // reached a singularity
+  if ((p.x - start).norm() > 0) line.push_back(p.x);
+  for (double length = 0; length < max_length;) {
+    if (cross_direction(m, f, p, dir).squaredNorm() == 0) break;
+    const Walk w = cross_field_step(m, f, p, dir, step);
+    if (w.length < 1e-3 * step && !w.border) break;  // stuck
+    p = w.end;
+    dir = w.direction;
+    length += w.length;
+    line.push_back(p.x);
+    if (w.border || f.index[p.triangle] != 0) break;  // left the surface, or reached a singularity
   }
   return line;
 }
@@ -314,7 +254,8 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
               line.index = prev_q - q[k];
               line.edge = MedialEdgeId(static_cast<int>(ei));
               line.surface = sid;
-              line.polyline = trace_cross_field(mo, s, field.surfaces[sid.index()], start, dir.normalized(),
+              line.polyline = trace_cross_field(build_surface_mesh(mo, sid), field.surfaces[sid.index()], start,
+                                                dir.normalized(),
                                                 params.trace_step * mo.spacing, params.max_trace_length * model.diagonal);
               if (line.polyline.size() >= 2) out.lines.push_back(std::move(line));
             }

@@ -458,15 +458,7 @@ class Tracer {
     const double max_length = params_.max_length * model_.diagonal;
     int short_steps = 0;
     while (travelled < max_length) {
-      Vec3 d1 = cross_direction(m, f, p, dir);
-      if (d1.squaredNorm() == 0) d1 = dir;
-      const Walk w1 = walk(m, p, d1, h);
-      Vec3 d = d1;
-      if (!w1.border) {
-        const Vec3 d2 = cross_direction(m, f, w1.end, d1);
-        if (d2.squaredNorm() > 0 && d2.dot(d1) > 0) d = (d1 + d2).normalized();
-      }
-      const Walk w = walk(m, p, d, h);
+      const Walk w = cross_field_step(m, f, p, dir, h);
       // Stuck: a walk that gets nowhere, or many in a row that get almost nowhere.
       short_steps = w.length < 0.01 * h ? short_steps + 1 : 0;
       if ((w.length <= 1e-12 * h || short_steps > 20) && !w.border) {

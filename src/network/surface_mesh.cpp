@@ -179,4 +179,17 @@ Vec3 cross_direction(const SurfaceMesh& m, const crossfield::SurfaceCrossField& 
   return d.norm() > 1e-12 ? Vec3(d.normalized()) : Vec3::Zero();
 }
 
+Walk cross_field_step(const SurfaceMesh& m, const crossfield::SurfaceCrossField& f, const SurfacePoint& p,
+                      const Vec3& dir, double h) {
+  Vec3 d1 = cross_direction(m, f, p, dir);
+  if (d1.squaredNorm() == 0) d1 = dir;
+  const Walk euler = walk(m, p, d1, h);
+  Vec3 d = d1;
+  if (!euler.border) {
+    const Vec3 d2 = cross_direction(m, f, euler.end, d1);
+    if (d2.squaredNorm() > 0 && d2.dot(d1) > 0) d = (d1 + d2).normalized();
+  }
+  return walk(m, p, d, h);
+}
+
 }  // namespace mhx::network

@@ -59,4 +59,10 @@ Walk walk(const SurfaceMesh& m, const SurfacePoint& p, Vec3 dir, double length);
 Vec3 cross_direction(const SurfaceMesh& m, const crossfield::SurfaceCrossField& f, const SurfacePoint& p,
                      const Vec3& ref);
 
+/// \brief One Heun step of length h along the cross field from p: the branch nearest `dir` at p
+/// and at the Euler end point, averaged, then walked. Where the field gives no direction, `dir`
+/// itself is walked.
+Walk cross_field_step(const SurfaceMesh& m, const crossfield::SurfaceCrossField& f, const SurfacePoint& p,
+                      const Vec3& dir, double h);
+
 }  // namespace mhx::network
