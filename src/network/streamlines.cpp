@@ -386,7 +386,7 @@ class Tracer {
     const auto* hit = grid_.nearest(sl.surface, p.x, r, [&](const PointGrid::Entry& e) {
       if (e.piece == piece) return false;
       const auto& other = net_.streamlines[e.piece];
-      if (e.piece < static_cast<int>(triangles_.size()) && other.polyline.size() == 1 && other.end == LineEnd::Streamline)
+      if (other.polyline.size() == 1 && other.end == LineEnd::Streamline)
         return false;  // a root found to be another line (join_arrival): its stub is gone
       // Siblings from the same singularity start together, and lines ending at it arrive
       // there: not a join near the start.
@@ -610,7 +610,7 @@ class Tracer {
       // Go on from a little way in (on the border, and at corners, the triangle is ambiguous),
       // along the field's branch nearest d2 that leads into the surface.
       const auto& f2 = field_.surfaces[s2.index()];
-      SurfacePoint in = closest_point(m2, p2.x + 0.5 * m2.mean_edge * d2);
+      SurfacePoint in = p2;
       Vec3 go = d2;
       bool found = false;
       for (double k : {0.5, 1.0, 2.0}) {

@@ -114,8 +114,10 @@ TEST_P(NetworkOnEveryModel, EveryStreamlineEndsSomewhereValid) {
   }
 }
 
-// 3 streamlines from a negative Type-2 point, 5 from a positive one, found as separatrices of
-// the field; 6 or 10 from a Type-1 line carried by a medial edge between two medial vertices.
+// 3 streamlines from a negative Type-2 point, 5 from a positive one (that many by construction:
+// that they are the field's separatrices is checked on the paper's cases, fallback_seeds = 0);
+// 3 or 5 at each end of a Type-1 line carried by a medial edge that is a medial vertex (this
+// can fail: each needs a surface there holding its generator).
 TEST_P(NetworkOnEveryModel, SingularitiesHaveTheirStreamlines) {
   if (GetParam() == "builtin:flip_prism")
     GTEST_SKIP() << "known gap: its positive Type-1 line lies on a seam of only 3 generators, so its end "
