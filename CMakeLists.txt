@@ -28,6 +28,8 @@ add_subdirectory(src/frames)
 add_subdirectory(src/crossfield)
 add_subdirectory(src/network)
 add_subdirectory(src/partition)
+add_subdirectory(src/decompose)
+add_subdirectory(src/hexmesh)
 add_subdirectory(src/io)
 add_subdirectory(src/app)
 

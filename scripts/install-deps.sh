@@ -8,7 +8,7 @@ packages=(
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev
   libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
-  libcli11-dev nlohmann-json3-dev libtbb-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev libgmsh-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
 )
 missing=()

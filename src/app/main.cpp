@@ -92,6 +92,29 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   network->add_flag("-q,--quiet", quiet, "no progress output");
 
+  mhx::app::RunOptions run_opts;
+  auto* run = app.add_subcommand(
+      "run", "stages 1-7: the whole pipeline, up to the block decomposition and the hex mesh");
+  run->add_option("input", input, "STEP/IGES/BREP file or builtin:NAME[:k=v,...]")->required();
+  run->add_option("-o,--output", outdir, "output folder (replaced whole at the end)")->required();
+  run->add_option("--size", run_opts.mesh.size, "target hex size, model units (0: the diagonal / 25)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  run->add_option("--msh-version", run_opts.mesh.msh_version, "mesh.msh format: 4.1 or 2.2")
+      ->check(CLI::IsMember({4.1, 2.2}))
+      ->capture_default_str();
+  run->add_option("--spacing", run_opts.network.fields.medial.medial.spacing, "boundary sample spacing / diagonal")
+      ->check(CLI::Range(1e-4, 0.5))
+      ->capture_default_str();
+  run->add_option("--seed", run_opts.network.fields.medial.medial.seed, "sampling seed")->capture_default_str();
+  run->add_option("--check-stride", run_opts.network.fields.medial.check_stride, "check every n-th medial point exactly")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  run->add_option("--join", run_opts.network.network.join_distance, "join streamlines closer than this x radius")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  run->add_flag("-q,--quiet", quiet, "no progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -131,6 +154,19 @@ int main(int argc, char** argv) {
                 << " streamline pieces (" << n["dangling"] << " dangling); " << p["surfaces"]
                 << " partition surfaces, boundary gap " << p["max_boundary_gap"] << " of the diagonal -> " << outdir
                 << "\n";
+      return 0;
+    }
+    if (*run) {
+      const auto ctx = make_context(quiet);
+      const auto report = mhx::app::run_command(input, outdir, run_opts, ctx);
+      const auto& b = report["blocks"];
+      const auto& h = report["hex"];
+      double total = 0;
+      for (const auto& [k, v] : report["time"].items()) total += v.get<double>();
+      std::cout << "blocks: " << b["count"] << " (" << b["mappable"] << " mappable, " << b["swept"] << " swept, "
+                << b["other"] << " other); hexes: " << h["count"] << ", scaled Jacobian min "
+                << h["min_scaled_jacobian"] << " avg " << h["avg_scaled_jacobian"] << ", " << h["inverted"]
+                << " inverted, volume error " << h["volume_error"] << "; " << total << " s -> " << outdir << "\n";
       return 0;
     }
   } catch (const mhx::InputError& e) {

@@ -8,6 +8,7 @@
 #include "io/fields_io.h"
 #include "io/medial_io.h"
 #include "io/network_io.h"
+#include "io/hex_io.h"
 #include "io/output_dir.h"
 #include "medial/validate.h"
 
@@ -242,6 +243,85 @@ nlohmann::json network_command(const std::string& input, const std::string& outd
     io::write_network_files(dir, f.singularities, run.network, run.partition);
     run.partition_faces.write_brep(dir / "partition_surfaces.brep");
   });
+  return run.report();
+}
+
+PipelineRun run_pipeline(const std::string& input, const RunOptions& options, const Context& ctx) {
+  PipelineRun run;
+  run.network = run_network(input, options.network, ctx);
+  const auto& medial = run.network.fields.medial;
+  nlohmann::json& r = run.report();
+  try {
+    Stopwatch t_dec;
+    ctx.report("decompose", 0);
+    run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, run.network.partition_faces,
+                                            options.decompose, ctx);
+    r["time"]["decompose_s"] = t_dec.seconds();
+    const auto& d = run.blocks;
+    nlohmann::json why = nlohmann::json::object();
+    for (const auto& b : d.blocks)
+      if (b.kind == decompose::BlockKind::Other) why[std::to_string(b.id.value)] = b.why;
+    r["blocks"] = {{"count", d.blocks.size()},
+                   {"mappable", d.count(decompose::BlockKind::Mappable)},
+                   {"swept", d.count(decompose::BlockKind::Swept)},
+                   {"other", d.count(decompose::BlockKind::Other)},
+                   {"other_reasons", why},
+                   {"cut_faces", d.tool_faces},
+                   {"cut_planes", d.cut_planes},
+                   {"internal_faces", d.internal_faces},
+                   {"invalid", d.invalid_blocks},
+                   {"volume_error", d.volume_error},
+                   {"fuzzy", d.fuzzy}};
+
+    Stopwatch t_mesh;
+    run.mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
+    r["time"]["hexmesh_s"] = t_mesh.seconds();
+    Stopwatch t_quality;
+    ctx.report("quality", 0);
+    geometry::ExactGeometry exact(medial.solid, medial.boundary);
+    const double diag = medial.boundary.diagonal;
+    run.quality = hexmesh::assess_quality(
+        run.mesh->mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); }, 0.25 * run.mesh->size);
+    r["time"]["quality_s"] = t_quality.seconds();
+    const auto& q = run.quality;
+    r["hex"] = {{"count", run.mesh->mesh.hexes.size()},
+                {"nodes", run.mesh->mesh.nodes.size()},
+                {"size", run.mesh->size},
+                {"curve_classes", run.mesh->curve_classes},
+                {"min_scaled_jacobian", q.min_scaled_jacobian},
+                {"avg_scaled_jacobian", q.avg_scaled_jacobian},
+                {"inverted", q.inverted},
+                {"volume_error", std::abs(q.volume - medial.boundary.volume) / medial.boundary.volume},
+                {"max_boundary_distance", q.max_boundary_distance / diag},
+                {"boundary_quads", q.boundary_quads},
+                {"nonconformal_faces", q.nonconformal_faces}};
+  } catch (const StageError& e) {
+    run.mesh.reset();
+    run.failure = e.what();
+    r["error"] = run.failure;
+  }
+  return run;
+}
+
+nlohmann::json run_command(const std::string& input, const std::string& outdir, const RunOptions& options,
+                           const Context& ctx) {
+  PipelineRun run = run_pipeline(input, options, ctx);
+  const auto& f = run.network.fields;
+  write_output(outdir, run.report(), ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, f.medial.boundary, f.medial.medial);
+    io::write_fields_files(dir, f.medial.medial, f.frames, f.crossfield, f.singularities);
+    io::write_network_files(dir, f.singularities, run.network.network, run.network.partition);
+    run.network.partition_faces.write_brep(dir / "partition_surfaces.brep");
+    if (!run.blocks.blocks.empty()) io::write_block_files(dir, run.blocks);
+    if (run.mesh) {
+      io::write_vtu(dir / "mesh.vtu", io::hex_mesh_grid(run.mesh->mesh));
+      std::ofstream(dir / "mesh.msh", std::ios::binary) << run.mesh->msh;
+    }
+  });
+  if (!run.failure.empty()) {
+    const auto colon = run.failure.find(':');
+    throw StageError(run.failure.substr(0, colon), run.failure.substr(colon + 2));
+  }
   return run.report();
 }
 

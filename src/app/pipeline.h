@@ -14,6 +14,8 @@
 #include "network/streamlines.h"
 #include "partition/partition.h"
 #include "geometry/ruled_faces.h"
+#include "decompose/decompose.h"
+#include "hexmesh/gmsh_mesher.h"
 
 namespace mhx::app {
 
@@ -81,5 +83,31 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
 /// \brief Stages 1–6, then writes every stage's files and report.json.
 nlohmann::json network_command(const std::string& input, const std::string& outdir, const NetworkOptions& options,
                                const Context& ctx);
+
+/// Everything the whole pipeline (stages 1–7) produced.
+struct PipelineRun {
+  NetworkRun network;
+  decompose::Decomposition blocks;
+  std::optional<hexmesh::BlockMesh> mesh;  ///< empty when stage 7 stopped
+  hexmesh::MeshQuality quality;
+  std::string failure;  ///< why stage 7 stopped ("stage: message"); empty when it did not
+  nlohmann::json& report() { return network.report(); }
+};
+
+struct RunOptions {
+  NetworkOptions network;
+  decompose::DecomposeParams decompose;
+  hexmesh::HexMeshParams mesh;
+};
+
+/// \brief Stages 1–7. A failure in stage 7 (a region that is not a block, a block Gmsh cannot
+/// mesh) does not throw: it is kept in `failure` with the earlier stages' results.
+PipelineRun run_pipeline(const std::string& input, const RunOptions& options, const Context& ctx);
+
+/// \brief Stages 1–7, then writes every stage's files, blocks.step/.vtu, mesh.msh/.vtu and
+/// report.json. When stage 7 stopped, writes what the earlier stages made and then throws its
+/// StageError.
+nlohmann::json run_command(const std::string& input, const std::string& outdir, const RunOptions& options,
+                           const Context& ctx);
 
 }  // namespace mhx::app

@@ -23,6 +23,7 @@ using VertexId = Id<struct VertexTag>;          ///< a vertex of the boundary mo
 using MedialSurfaceId = Id<struct MSurfTag>;    ///< a medial surface (sheet)
 using MedialEdgeId = Id<struct MEdgeTag>;       ///< a medial edge (seam)
 using MedialVertexId = Id<struct MVertTag>;     ///< a medial vertex (junction)
+using BlockId = Id<struct BlockTag>;            ///< a region of the block decomposition
 
 /// \brief Kind of boundary entity a touching vector can end on.
 enum class EntityKind : std::uint8_t { Face = 0, Edge = 1, Vertex = 2 };

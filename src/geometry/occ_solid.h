@@ -1,4 +1,5 @@
-// Internal: what a Solid holds. Includes OpenCASCADE; only geometry/*.cpp may include this.
+// Internal: what a Solid holds. Includes OpenCASCADE; only the .cpp files of the
+// OpenCASCADE stages (geometry, decompose, hexmesh) may include this.
 #pragma once
 #include <TopoDS_Shape.hxx>
 #include <map>

@@ -1,6 +1,8 @@
 // Ruled OpenCASCADE faces between pairs of polylines.
 #include "geometry/ruled_faces.h"
 
+#include "geometry/occ_faces.h"
+
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepFill.hxx>
@@ -20,11 +22,6 @@
 #include <stdexcept>
 
 namespace mhx::geometry {
-
-struct FaceSetImpl {
-  std::vector<TopoDS_Face> faces;
-  std::vector<int> ids;
-};
 
 FaceSet::FaceSet() : impl_(std::make_shared<FaceSetImpl>()) {}
 FaceSet::FaceSet(std::shared_ptr<const FaceSetImpl> impl) : impl_(std::move(impl)) {}

@@ -1,0 +1,388 @@
+// Block decomposition with OpenCASCADE: BRepAlgoAPI_Splitter with the partition faces and the
+// concave-edge planes as tools, internal faces dropped, regions classified by their faces'
+// corners (DESIGN §4.7).
+#include "decompose/decompose.h"
+
+#include <BRepAdaptor_Curve.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepTools.hxx>
+#include <BRepTools_WireExplorer.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <ElSLib.hxx>
+#include <GProp_GProps.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#include <Poly_Triangulation.hxx>
+#include <STEPControl_Writer.hxx>
+#include <ShapeAnalysis_Surface.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
+#include <TopoDS_Wire.hxx>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "decompose/occ_blocks.h"
+#include "geometry/occ_faces.h"
+#include "geometry/occ_solid.h"
+
+namespace mhx::decompose {
+
+const char* to_string(BlockKind kind) {
+  switch (kind) {
+    case BlockKind::Mappable: return "mappable";
+    case BlockKind::Swept: return "swept";
+    case BlockKind::Other: return "other";
+  }
+  return "?";
+}
+
+int Decomposition::count(BlockKind kind) const {
+  return static_cast<int>(std::count_if(blocks.begin(), blocks.end(), [&](const Block& b) { return b.kind == kind; }));
+}
+
+BlockShapes::BlockShapes() : impl_(std::make_shared<BlockShapesImpl>()) {}
+BlockShapes::BlockShapes(std::shared_ptr<const BlockShapesImpl> impl) : impl_(std::move(impl)) {}
+std::size_t BlockShapes::size() const { return impl_->solids.size(); }
+
+void BlockShapes::write_step(const std::filesystem::path& path) const {
+  BRep_Builder builder;
+  TopoDS_Compound compound;
+  builder.MakeCompound(compound);
+  for (const auto& s : impl_->solids) builder.Add(compound, s);
+  // The writer prints its own statistics; medialhex reports instead.
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  STEPControl_Writer writer;
+  if (writer.Transfer(compound, STEPControl_AsIs) != IFSelect_RetDone ||
+      writer.Write(path.string().c_str()) != IFSelect_RetDone)
+    throw std::runtime_error("cannot write " + path.string());
+}
+
+namespace {
+
+Vec3 to_vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
+
+/// Unit tangent of `edge` as it runs in its orientation, at its start (at_end = false) or end.
+gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end) {
+  BRepAdaptor_Curve c(edge);
+  const bool reversed = edge.Orientation() == TopAbs_REVERSED;
+  // The end of the oriented edge is the first parameter when the edge is reversed.
+  const bool first = at_end == reversed;
+  const double t = first ? c.FirstParameter() : c.LastParameter();
+  gp_Pnt p;
+  gp_Vec d;
+  c.D1(t, p, d);
+  if (reversed) d.Reverse();
+  const double len = d.Magnitude();
+  return len > 0 ? d / len : d;
+}
+
+/// Corners, curves and holes of one face.
+BlockFace classify_face(const TopoDS_Face& face, double corner_angle) {
+  BlockFace out;
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(face, TopAbs_EDGE, edges);
+  out.curves = edges.Extent();
+  const TopoDS_Wire outer = BRepTools::OuterWire(face);
+  for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next())
+    if (!w.Current().IsSame(outer)) ++out.holes;
+  std::vector<TopoDS_Edge> ordered;
+  for (BRepTools_WireExplorer we(outer, face); we.More(); we.Next())
+    if (!BRep_Tool::Degenerated(we.Current())) ordered.push_back(we.Current());
+  const size_t n = ordered.size();
+  for (size_t i = 0; i < n; ++i) {
+    const gp_Vec in = oriented_tangent(ordered[i], true);
+    const gp_Vec out_t = oriented_tangent(ordered[(i + 1) % n], false);
+    const double c = std::clamp(in.Dot(out_t), -1.0, 1.0);
+    if (std::acos(c) > corner_angle) ++out.corners;
+  }
+  return out;
+}
+
+/// Outward unit normal of `face` at the point of it nearest `p`.
+gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p) {
+  BRepAdaptor_Surface s(face);
+  ShapeAnalysis_Surface sas(BRep_Tool::Surface(face));
+  const gp_Pnt2d uv = sas.ValueOfUV(p, 1e-7);
+  BRepLProp_SLProps props(s, uv.X(), uv.Y(), 1, 1e-9);
+  if (!props.IsNormalDefined()) return {};
+  gp_Vec n(props.Normal());
+  if (face.Orientation() == TopAbs_REVERSED) n.Reverse();
+  return n;
+}
+
+/// Whether the solid's boundary is concave at `edge` between faces `f1` and `f2` (both
+/// oriented as in the solid). The face lies to the left of its oriented edges seen from the
+/// outward normal, so n1 × t points into f1; it is concave where that runs out along n2.
+bool is_concave(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_Face& f2) {
+  TopoDS_Edge in_f1;
+  for (TopExp_Explorer e(f1, TopAbs_EDGE); e.More(); e.Next())
+    if (e.Current().IsSame(edge)) in_f1 = TopoDS::Edge(e.Current());
+  if (in_f1.IsNull()) return false;
+  BRepAdaptor_Curve c(in_f1);
+  const double t = 0.5 * (c.FirstParameter() + c.LastParameter());
+  gp_Pnt p;
+  gp_Vec d;
+  c.D1(t, p, d);
+  if (in_f1.Orientation() == TopAbs_REVERSED) d.Reverse();
+  if (d.Magnitude() <= 0) return false;
+  d.Normalize();
+  const gp_Vec n1 = outward_normal(f1, p), n2 = outward_normal(f2, p);
+  if (n1.Magnitude() == 0 || n2.Magnitude() == 0) return false;
+  const gp_Vec into_f1 = n1.Crossed(d);
+  return into_f1.Dot(n2) > std::sin(5.0 * std::numbers::pi / 180);
+}
+
+/// The faces on both sides of each edge of `shape` (seams and edges with other counts skipped).
+std::vector<std::tuple<TopoDS_Edge, TopoDS_Face, TopoDS_Face>> edge_face_pairs(const TopoDS_Shape& shape) {
+  TopTools_IndexedDataMapOfShapeListOfShape map;
+  TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, map);
+  std::vector<std::tuple<TopoDS_Edge, TopoDS_Face, TopoDS_Face>> out;
+  for (int i = 1; i <= map.Extent(); ++i) {
+    const auto& faces = map.FindFromIndex(i);
+    if (faces.Extent() != 2) continue;
+    const TopoDS_Face& a = TopoDS::Face(faces.First());
+    const TopoDS_Face& b = TopoDS::Face(faces.Last());
+    if (a.IsSame(b)) continue;  // a seam
+    out.emplace_back(TopoDS::Edge(map.FindKey(i)), a, b);
+  }
+  return out;
+}
+
+/// Big planar faces through the planar faces that meet at concave edges of `solid`, one per
+/// distinct plane, each covering the solid's bounding box.
+std::vector<TopoDS_Face> concave_planes(const TopoDS_Shape& solid, const geometry::BoundaryModel& boundary) {
+  std::vector<gp_Pln> planes;
+  auto add = [&](const TopoDS_Face& f) {
+    BRepAdaptor_Surface s(f);
+    if (s.GetType() != GeomAbs_Plane) return;
+    const gp_Pln pl = s.Plane();
+    const double tol = 1e-6 * boundary.diagonal;
+    for (const auto& q : planes)
+      if (q.Axis().IsParallel(pl.Axis(), 1e-6) && q.Distance(pl.Location()) < tol) return;
+    planes.push_back(pl);
+  };
+  for (const auto& [e, a, b] : edge_face_pairs(solid))
+    if (is_concave(e, a, b) || is_concave(e, b, a)) {
+      add(a);
+      add(b);
+    }
+  const Vec3 centre = boundary.bbox.center();
+  const double half = boundary.diagonal;
+  std::vector<TopoDS_Face> out;
+  for (auto pl : planes) {
+    // Re-centre the plane's frame on the box centre so that ±half covers the solid.
+    double u, v;
+    ElSLib::Parameters(pl, gp_Pnt(centre.x(), centre.y(), centre.z()), u, v);
+    BRepBuilderAPI_MakeFace mf(pl, u - half, u + half, v - half, v + half);
+    if (mf.IsDone()) out.push_back(mf.Face());
+  }
+  return out;
+}
+
+/// Rebuilds `solid` without the faces marked INTERNAL (a cut that ended inside it); counts them.
+TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, int& dropped) {
+  bool any = false;
+  for (TopExp_Explorer f(solid, TopAbs_FACE); f.More(); f.Next()) any |= f.Current().Orientation() == TopAbs_INTERNAL;
+  if (!any) return solid;
+  BRep_Builder builder;
+  TopoDS_Solid out;
+  builder.MakeSolid(out);
+  for (TopExp_Explorer sh(solid, TopAbs_SHELL); sh.More(); sh.Next()) {
+    TopoDS_Shell shell;
+    builder.MakeShell(shell);
+    for (TopExp_Explorer f(sh.Current(), TopAbs_FACE); f.More(); f.Next()) {
+      if (f.Current().Orientation() == TopAbs_INTERNAL) {
+        ++dropped;
+        continue;
+      }
+      builder.Add(shell, f.Current());
+    }
+    builder.Add(out, shell);
+  }
+  return out;
+}
+
+double volume_of(const TopoDS_Shape& s, gp_Pnt* centre = nullptr) {
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(s, props);
+  if (centre) *centre = props.CentreOfMass();
+  return props.Mass();
+}
+
+/// Mappable, swept or other, from the faces and their adjacency in the block.
+void classify_block(const TopoDS_Solid& solid, double corner_angle, Block& block) {
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(solid, TopAbs_FACE, faces);
+  const int nf = faces.Extent();
+  for (int i = 1; i <= nf; ++i) block.faces.push_back(classify_face(TopoDS::Face(faces(i)), corner_angle));
+  // Face adjacency through shared edges.
+  std::vector<std::vector<bool>> adjacent(nf, std::vector<bool>(nf, false));
+  for (const auto& [e, a, b] : edge_face_pairs(solid)) {
+    const int ia = faces.FindIndex(a) - 1, ib = faces.FindIndex(b) - 1;
+    if (ia >= 0 && ib >= 0) adjacent[ia][ib] = adjacent[ib][ia] = true;
+    block.concave_edges += is_concave(e, a, b) || is_concave(e, b, a);
+  }
+  for (int i = 0; i < nf; ++i)
+    if (block.faces[i].holes > 0) {
+      block.why = "face " + std::to_string(i) + " has a hole";
+      return;
+    }
+  auto four = [&](int i) { return block.faces[i].corners == 4; };
+  if (nf == 6 && std::all_of(block.faces.begin(), block.faces.end(), [](const BlockFace& f) { return f.corners == 4; })) {
+    block.kind = BlockKind::Mappable;
+    return;
+  }
+  for (int s = 0; s < nf; ++s)
+    for (int t = s + 1; t < nf; ++t) {
+      if (adjacent[s][t] || block.faces[s].corners != block.faces[t].corners) continue;
+      bool ok = nf == block.faces[s].corners + 2;
+      for (int k = 0; ok && k < nf; ++k)
+        if (k != s && k != t) ok = four(k) && adjacent[k][s] && adjacent[k][t];
+      if (ok) {
+        block.kind = BlockKind::Swept;
+        return;
+      }
+    }
+  int worst = 0;
+  for (int i = 0; i < nf; ++i)
+    if (std::abs(block.faces[i].corners - 4) > std::abs(block.faces[worst].corners - 4)) worst = i;
+  block.why = std::to_string(nf) + " faces; face " + std::to_string(worst) + " has " +
+              std::to_string(block.faces[worst].corners) + " corners";
+  if (block.concave_edges > 0) block.why += "; " + std::to_string(block.concave_edges) + " concave edges";
+}
+
+/// The block's boundary triangulation (the compound is meshed before this).
+void triangulate_block(const TopoDS_Solid& solid, Block& block) {
+  for (TopExp_Explorer f(solid, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(f.Current());
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull()) continue;
+    const int base = static_cast<int>(block.points.size());
+    for (int i = 1; i <= tri->NbNodes(); ++i) block.points.push_back(to_vec(tri->Node(i).Transformed(loc).XYZ()));
+    const bool flip = face.Orientation() == TopAbs_REVERSED;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int a, b, c;
+      tri->Triangle(i).Get(a, b, c);
+      if (flip) std::swap(b, c);
+      block.triangles.push_back({base + a - 1, base + b - 1, base + c - 1});
+    }
+  }
+}
+
+struct SplitResult {
+  std::vector<TopoDS_Solid> solids;
+  int internal = 0;
+  double volume = 0;
+  int invalid = 0;
+  bool ok = false;
+};
+
+SplitResult split(const TopoDS_Shape& solid, const TopTools_ListOfShape& tools, double fuzzy) {
+  SplitResult out;
+  try {
+    TopTools_ListOfShape args;
+    args.Append(solid);
+    BRepAlgoAPI_Splitter splitter;
+    splitter.SetArguments(args);
+    splitter.SetTools(tools);
+    splitter.SetFuzzyValue(fuzzy);
+    splitter.SetRunParallel(false);
+    splitter.Build();
+    if (splitter.HasErrors() || !splitter.IsDone()) return out;
+    for (TopExp_Explorer s(splitter.Shape(), TopAbs_SOLID); s.More(); s.Next()) {
+      TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), out.internal);
+      out.volume += volume_of(piece);
+      out.invalid += !BRepCheck_Analyzer(piece).IsValid();
+      out.solids.push_back(piece);
+    }
+    out.ok = !out.solids.empty();
+  } catch (const Standard_Failure&) {
+    out.ok = false;
+  }
+  return out;
+}
+
+}  // namespace
+
+Decomposition decompose_solid(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
+                              const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx) {
+  const TopoDS_Shape& shape = solid.impl().shape;
+  Decomposition out;
+  TopTools_ListOfShape tools;
+  for (const auto& f : cuts.impl().faces) tools.Append(f);
+  out.tool_faces = static_cast<int>(cuts.size());
+  if (params.cut_concave) {
+    const auto planes = concave_planes(shape, boundary);
+    for (const auto& f : planes) tools.Append(f);
+    out.cut_planes = static_cast<int>(planes.size());
+  }
+  const double solid_volume = volume_of(shape);
+  if (!(solid_volume > 0)) throw StageError("decompose", "the solid has no volume");
+
+  SplitResult best;
+  double best_err = 1e300;
+  for (double rel = params.fuzzy; rel <= 1.001e-3; rel *= 10) {
+    ctx.report("decompose", 0);
+    const double fuzzy = rel * boundary.diagonal;
+    SplitResult r = tools.IsEmpty() ? SplitResult{{TopoDS::Solid(shape)}, 0, solid_volume, 0, true}
+                                    : split(shape, tools, fuzzy);
+    if (!r.ok) continue;
+    const double err = std::abs(r.volume - solid_volume) / solid_volume;
+    if (err < best_err || (r.invalid < best.invalid && err < 1e-6)) {
+      best = std::move(r);
+      best_err = err;
+      out.fuzzy = fuzzy;
+    }
+    if (best.invalid == 0 && best_err < 1e-6) break;
+    if (tools.IsEmpty()) break;
+  }
+  if (!best.ok) throw StageError("decompose", "the splitter failed at every fuzzy value up to 1e-3 of the diagonal");
+  out.internal_faces = best.internal;
+  out.invalid_blocks = best.invalid;
+  out.volume_error = best_err;
+
+  auto impl = std::make_shared<BlockShapesImpl>();
+  BRep_Builder builder;
+  TopoDS_Compound compound;
+  builder.MakeCompound(compound);
+  for (const auto& s : best.solids) builder.Add(compound, s);
+  BRepMesh_IncrementalMesh(compound, 2e-3 * boundary.diagonal, false, 0.5, false);
+  const double corner = params.corner_angle_deg * std::numbers::pi / 180;
+  for (size_t i = 0; i < best.solids.size(); ++i) {
+    Block b;
+    b.id = BlockId(static_cast<int>(i));
+    gp_Pnt c;
+    b.volume = volume_of(best.solids[i], &c);
+    b.centroid = to_vec(c.XYZ());
+    classify_block(best.solids[i], corner, b);
+    triangulate_block(best.solids[i], b);
+    out.blocks.push_back(std::move(b));
+  }
+  impl->solids = std::move(best.solids);
+  out.shapes = BlockShapes(std::move(impl));
+  return out;
+}
+
+}  // namespace mhx::decompose

@@ -1,0 +1,95 @@
+// Stage 7a: the block decomposition. The solid is split by the partition surfaces (as
+// OpenCASCADE faces) and by the planes of the faces at its concave edges, and each region is
+// classified as a mappable block, a swept block or neither. OpenCASCADE stays in the .cpp.
+#pragma once
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/context.h"
+#include "core/ids.h"
+#include "geometry/boundary_model.h"
+#include "geometry/geometry.h"
+#include "geometry/ruled_faces.h"
+
+namespace mhx::decompose {
+
+using geometry::Vec3;
+
+/// What a region is, for hex meshing.
+enum class BlockKind : std::uint8_t {
+  Mappable = 0,  ///< six faces, each with four corners: a transfinite (mapped) block
+  Swept = 1,     ///< a source and a target face joined by four-cornered side faces
+  Other = 2,     ///< neither: has to be split further
+};
+const char* to_string(BlockKind kind);
+
+/// \brief One face of a block, as the classification sees it.
+struct BlockFace {
+  int curves = 0;   ///< edges on its boundary (all wires)
+  int corners = 0;  ///< vertices of its outer wire where the boundary turns by more than the corner angle
+  int holes = 0;    ///< inner wires
+};
+
+/// \brief One region of the decomposition.
+struct Block {
+  BlockId id;
+  BlockKind kind = BlockKind::Other;
+  std::vector<BlockFace> faces;
+  int concave_edges = 0;  ///< edges where the block's boundary is concave
+  double volume = 0;      ///< model units³
+  Vec3 centroid = Vec3::Zero();
+  std::string why;  ///< for Other: what keeps it from being a block (empty otherwise)
+  /// Triangulated boundary of the block, for display (#points, #triangles).
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+struct BlockShapesImpl;
+
+/// \brief The blocks as OpenCASCADE solids in one compound, adjacent blocks sharing their common
+/// faces. Opaque handle (copies share the shapes).
+class BlockShapes {
+ public:
+  BlockShapes();
+  explicit BlockShapes(std::shared_ptr<const BlockShapesImpl> impl);
+  const BlockShapesImpl& impl() const { return *impl_; }
+  std::size_t size() const;
+  /// Writes one solid per block (in block order) as STEP. Throws std::runtime_error on failure.
+  void write_step(const std::filesystem::path& path) const;
+
+ private:
+  std::shared_ptr<const BlockShapesImpl> impl_;
+};
+
+struct DecomposeParams {
+  /// Fuzzy value of the splitter relative to the diagonal; tried ×10 (up to 1e-3) while the
+  /// result is invalid or loses volume.
+  double fuzzy = 1e-6;
+  /// A vertex of a face's boundary is a corner where the boundary turns by more than this, degrees.
+  double corner_angle_deg = 40;
+  /// Also cut with the planes of the planar faces that meet at the solid's concave edges.
+  bool cut_concave = true;
+};
+
+/// \brief The block decomposition of a solid.
+struct Decomposition {
+  std::vector<Block> blocks;  ///< #regions, in the order of `shapes`
+  BlockShapes shapes;
+  int tool_faces = 0;       ///< partition faces given to the splitter
+  int cut_planes = 0;       ///< planes added at concave edges
+  int internal_faces = 0;   ///< faces left inside a region (a cut that did not go through), removed
+  double fuzzy = 0;         ///< fuzzy value used, model units
+  double volume_error = 0;  ///< |Σ block volumes − solid volume| / solid volume
+  int invalid_blocks = 0;   ///< blocks BRepCheck_Analyzer rejects
+  int count(BlockKind kind) const;
+};
+
+/// \brief Splits `solid` by `cuts` (and, if asked, the planes at its concave edges) and
+/// classifies the regions. Throws StageError("decompose", …) when the splitter gives nothing usable.
+Decomposition decompose_solid(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
+                              const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx = {});
+
+}  // namespace mhx::decompose

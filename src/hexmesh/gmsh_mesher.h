@@ -1,0 +1,34 @@
+// Stage 7b: conformal hex meshing of the mappable blocks with Gmsh's transfinite meshes, after an
+// interval assignment that makes opposite curves of every four-sided face agree. Gmsh's state
+// is global: one mesher at a time in a process.
+#pragma once
+#include <string>
+
+#include "core/context.h"
+#include "decompose/decompose.h"
+#include "hexmesh/hex_mesh.h"
+
+namespace mhx::hexmesh {
+
+struct HexMeshParams {
+  /// Target element size, model units; 0 = the diagonal / 25.
+  double size = 0;
+  /// Version of the .msh file returned: 4.1 or 2.2.
+  double msh_version = 4.1;
+};
+
+/// \brief The meshed blocks.
+struct BlockMesh {
+  HexMesh mesh;
+  std::string msh;           ///< the mesh as a Gmsh .msh file (physical volume k+1 = block k)
+  double size = 0;           ///< element size used, model units
+  int curve_classes = 0;     ///< classes of curves that must have the same number of intervals
+  int curves = 0;            ///< curves of the block faces
+};
+
+/// \brief Meshes every block of `blocks` (all must be mappable) as one conformal hex mesh.
+/// Throws StageError("hexmesh", …) naming the block that cannot be meshed.
+BlockMesh mesh_blocks(const decompose::Decomposition& blocks, double diagonal, const HexMeshParams& params,
+                      const Context& ctx = {});
+
+}  // namespace mhx::hexmesh
