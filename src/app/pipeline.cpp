@@ -220,7 +220,8 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
     for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id});
   }
   int skipped = 0;
-  run.partition_faces = geometry::make_ruled_faces(strips, &skipped);
+  run.partition_faces = geometry::make_ruled_faces(
+      geometry::simplify_strips(strips, options.face_tolerance * b.diagonal), &skipped);
   r["time"]["partition_s"] = t_part.seconds();
   r["partition"] = {{"surfaces", surfaces},
                     {"boundary_lines", run.partition.boundary_lines.size()},
@@ -269,6 +270,7 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
                    {"cut_faces", d.tool_faces},
                    {"cut_planes", d.cut_planes},
                    {"internal_faces", d.internal_faces},
+                   {"slivers", d.slivers},
                    {"invalid", d.invalid_blocks},
                    {"volume_error", d.volume_error},
                    {"fuzzy", d.fuzzy}};

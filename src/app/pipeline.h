@@ -75,6 +75,9 @@ struct NetworkRun {
 struct NetworkOptions {
   FieldsOptions fields;
   network::NetworkParams network;
+  /// The OpenCASCADE partition faces follow their strips to this fraction of the diagonal
+  /// (fewer spans: the splitter's cost grows with them).
+  double face_tolerance = 1e-3;
 };
 
 /// \brief Stages 1–6: up to the line network, boundary lines and partition surfaces.

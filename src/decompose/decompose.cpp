@@ -38,10 +38,12 @@
 #include <TopoDS_Solid.hxx>
 #include <TopoDS_Wire.hxx>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
 #include "core/error.h"
+#include "decompose/block_topology.h"
 #include "decompose/occ_blocks.h"
 #include "geometry/occ_faces.h"
 #include "geometry/occ_solid.h"
@@ -231,7 +233,7 @@ double volume_of(const TopoDS_Shape& s, gp_Pnt* centre = nullptr) {
 }
 
 /// Mappable, swept or other, from the faces and their adjacency in the block.
-void classify_block(const TopoDS_Solid& solid, double corner_angle, Block& block) {
+void classify_block(const TopoDS_Solid& solid, double corner_angle, double smooth_angle, Block& block) {
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(solid, TopAbs_FACE, faces);
   const int nf = faces.Extent();
@@ -249,7 +251,9 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, Block& block
       return;
     }
   auto four = [&](int i) { return block.faces[i].corners == 4; };
-  if (nf == 6 && std::all_of(block.faces.begin(), block.faces.end(), [](const BlockFace& f) { return f.corners == 4; })) {
+  const CubeTopology cube = cube_topology(solid, smooth_angle);
+  block.logical_faces = cube.logical_faces;
+  if (cube.ok) {
     block.kind = BlockKind::Mappable;
     return;
   }
@@ -267,8 +271,8 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, Block& block
   int worst = 0;
   for (int i = 0; i < nf; ++i)
     if (std::abs(block.faces[i].corners - 4) > std::abs(block.faces[worst].corners - 4)) worst = i;
-  block.why = std::to_string(nf) + " faces; face " + std::to_string(worst) + " has " +
-              std::to_string(block.faces[worst].corners) + " corners";
+  block.why = "not a cube: " + cube.why + " (" + std::to_string(nf) + " faces; face " + std::to_string(worst) +
+              " has " + std::to_string(block.faces[worst].corners) + " corners)";
   if (block.concave_edges > 0) block.why += "; " + std::to_string(block.concave_edges) + " concave edges";
 }
 
@@ -346,21 +350,37 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   for (double rel = params.fuzzy; rel <= 1.001e-3; rel *= 10) {
     ctx.report("decompose", 0);
     const double fuzzy = rel * boundary.diagonal;
+    const auto t0 = std::chrono::steady_clock::now();
     SplitResult r = tools.IsEmpty() ? SplitResult{{TopoDS::Solid(shape)}, 0, solid_volume, 0, true}
                                     : split(shape, tools, fuzzy);
-    if (!r.ok) continue;
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r.ok) {
+      ctx.info("decompose: the splitter failed with fuzzy value " + std::to_string(rel) + " of the diagonal");
+      continue;
+    }
     const double err = std::abs(r.volume - solid_volume) / solid_volume;
-    if (err < best_err || (r.invalid < best.invalid && err < 1e-6)) {
+    if (!tools.IsEmpty())
+      ctx.info("decompose: fuzzy " + std::to_string(rel) + " of the diagonal: " + std::to_string(r.solids.size()) +
+               " regions, " + std::to_string(r.invalid) + " invalid, volume error " + std::to_string(err) + ", " +
+               std::to_string(secs) + " s");
+    if (!best.ok || r.invalid < best.invalid || (r.invalid == best.invalid && err < best_err)) {
       best = std::move(r);
       best_err = err;
       out.fuzzy = fuzzy;
     }
-    if (best.invalid == 0 && best_err < 1e-6) break;
-    if (tools.IsEmpty()) break;
+    if (best.invalid == 0 && best_err < params.volume_tolerance) break;
   }
   if (!best.ok) throw StageError("decompose", "the splitter failed at every fuzzy value up to 1e-3 of the diagonal");
+  // Slivers (two cuts that nearly coincide) hold no hex: drop them; their neighbours' faces
+  // towards them are parts of larger logical faces.
+  const double sliver = params.sliver_volume * solid_volume;
+  const auto kept = std::remove_if(best.solids.begin(), best.solids.end(),
+                                   [&](const TopoDS_Solid& s) { return std::abs(volume_of(s)) < sliver; });
+  out.slivers = static_cast<int>(best.solids.end() - kept);
+  best.solids.erase(kept, best.solids.end());
   out.internal_faces = best.internal;
   out.invalid_blocks = best.invalid;
+  out.smooth_angle = params.smooth_angle_deg * std::numbers::pi / 180;
   out.volume_error = best_err;
 
   auto impl = std::make_shared<BlockShapesImpl>();
@@ -376,10 +396,13 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     gp_Pnt c;
     b.volume = volume_of(best.solids[i], &c);
     b.centroid = to_vec(c.XYZ());
-    classify_block(best.solids[i], corner, b);
+    classify_block(best.solids[i], corner, params.smooth_angle_deg * std::numbers::pi / 180, b);
     triangulate_block(best.solids[i], b);
     out.blocks.push_back(std::move(b));
   }
+  double kept_volume = 0;
+  for (const auto& b : out.blocks) kept_volume += b.volume;
+  out.volume_error = std::abs(kept_volume - solid_volume) / solid_volume;
   impl->solids = std::move(best.solids);
   out.shapes = BlockShapes(std::move(impl));
   return out;

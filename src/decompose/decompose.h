@@ -20,7 +20,7 @@ using geometry::Vec3;
 
 /// What a region is, for hex meshing.
 enum class BlockKind : std::uint8_t {
-  Mappable = 0,  ///< six faces, each with four corners: a transfinite (mapped) block
+  Mappable = 0,  ///< a logical cube: six smooth patches of faces meeting at 12 chains and 8 corners
   Swept = 1,     ///< a source and a target face joined by four-cornered side faces
   Other = 2,     ///< neither: has to be split further
 };
@@ -39,6 +39,7 @@ struct Block {
   BlockKind kind = BlockKind::Other;
   std::vector<BlockFace> faces;
   int concave_edges = 0;  ///< edges where the block's boundary is concave
+  int logical_faces = 0;  ///< patches of faces that meet smoothly
   double volume = 0;      ///< model units³
   Vec3 centroid = Vec3::Zero();
   std::string why;  ///< for Other: what keeps it from being a block (empty otherwise)
@@ -66,10 +67,19 @@ class BlockShapes {
 
 struct DecomposeParams {
   /// Fuzzy value of the splitter relative to the diagonal; tried ×10 (up to 1e-3) while the
-  /// result is invalid or loses volume.
+  /// result is not accepted (below).
   double fuzzy = 1e-6;
+  /// A split is accepted when its regions are valid and their volumes add up to the solid's
+  /// within this fraction.
+  double volume_tolerance = 5e-4;
   /// A vertex of a face's boundary is a corner where the boundary turns by more than this, degrees.
   double corner_angle_deg = 40;
+  /// Faces of a region meeting at less than this between their normals are one logical face
+  /// of its block (a partition surface is a patchwork of strips), degrees.
+  double smooth_angle_deg = 30;
+  /// Regions smaller than this fraction of the solid's volume are slivers between cuts that
+  /// nearly coincide: dropped.
+  double sliver_volume = 1e-6;
   /// Also cut with the planes of the planar faces that meet at the solid's concave edges.
   bool cut_concave = true;
 };
@@ -80,10 +90,12 @@ struct Decomposition {
   BlockShapes shapes;
   int tool_faces = 0;       ///< partition faces given to the splitter
   int cut_planes = 0;       ///< planes added at concave edges
+  int slivers = 0;          ///< sliver regions dropped
   int internal_faces = 0;   ///< faces left inside a region (a cut that did not go through), removed
   double fuzzy = 0;         ///< fuzzy value used, model units
   double volume_error = 0;  ///< |Σ block volumes − solid volume| / solid volume
   int invalid_blocks = 0;   ///< blocks BRepCheck_Analyzer rejects
+  double smooth_angle = 0;  ///< radians: faces meeting at less are one logical face (as classified)
   int count(BlockKind kind) const;
 };
 

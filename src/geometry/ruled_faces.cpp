@@ -19,6 +19,7 @@
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
+#include <algorithm>
 #include <stdexcept>
 
 namespace mhx::geometry {
@@ -73,6 +74,56 @@ TopoDS_Edge spline_edge(const std::vector<Eigen::Vector3d>& pts, const TColStd_A
 }
 
 }  // namespace
+
+namespace {
+
+/// Marks the points of pts[first..last] that Douglas–Peucker keeps at tolerance tol.
+void douglas_peucker(const std::vector<Eigen::Vector3d>& pts, size_t first, size_t last, double tol,
+                     std::vector<char>& keep) {
+  if (last <= first + 1) return;
+  const Eigen::Vector3d a = pts[first], d = pts[last] - a;
+  const double len2 = d.squaredNorm();
+  double worst = -1;
+  size_t at = first;
+  for (size_t i = first + 1; i < last; ++i) {
+    const double t = len2 > 0 ? std::clamp((pts[i] - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (pts[i] - (a + t * d)).norm();
+    if (dist > worst) worst = dist, at = i;
+  }
+  if (worst <= tol) return;
+  keep[at] = 1;
+  douglas_peucker(pts, first, at, tol, keep);
+  douglas_peucker(pts, at, last, tol, keep);
+}
+
+}  // namespace
+
+std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, double tol) {
+  std::vector<std::vector<char>> keep(strips.size());
+  for (size_t i = 0; i < strips.size(); ++i) {
+    const auto& s = strips[i];
+    keep[i].assign(s.a.size(), 0);
+    if (s.a.empty() || s.a.size() != s.b.size()) continue;
+    keep[i].front() = keep[i].back() = 1;
+    douglas_peucker(s.a, 0, s.a.size() - 1, tol, keep[i]);
+    douglas_peucker(s.b, 0, s.b.size() - 1, tol, keep[i]);
+  }
+  // Strips on the same medial polyline keep the union of their indices.
+  for (size_t i = 0; i < strips.size(); ++i)
+    for (size_t j = i + 1; j < strips.size(); ++j)
+      if (strips[i].a == strips[j].a)
+        for (size_t k = 0; k < keep[i].size(); ++k) keep[i][k] = keep[j][k] = keep[i][k] | keep[j][k];
+  std::vector<RuledStrip> out;
+  for (size_t i = 0; i < strips.size(); ++i) {
+    RuledStrip r;
+    r.id = strips[i].id;
+    for (size_t k = 0; k < keep[i].size(); ++k)
+      if (keep[i][k]) r.a.push_back(strips[i].a[k]), r.b.push_back(strips[i].b[k]);
+    if (keep[i].empty()) r = strips[i];
+    out.push_back(std::move(r));
+  }
+  return out;
+}
 
 FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped) {
   auto impl = std::make_shared<FaceSetImpl>();

@@ -39,6 +39,11 @@ class FaceSet {
   std::shared_ptr<const FaceSetImpl> impl_;
 };
 
+/// \brief The strips with points dropped where both polylines stay within `tol` of their chords
+/// (Douglas–Peucker on each, indices merged). Strips with the same medial polyline `a` keep the
+/// same indices, so their faces still share that edge.
+std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, double tol);
+
 /// \brief One ruled face per strip; strips that give no face (too short, degenerate) are
 /// skipped and counted in `skipped`.
 FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped = nullptr);

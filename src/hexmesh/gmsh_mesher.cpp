@@ -20,6 +20,7 @@
 
 #include "core/error.h"
 #include "decompose/occ_blocks.h"
+#include "hexmesh/block_mesher.h"
 
 namespace mhx::hexmesh {
 
@@ -202,8 +203,49 @@ BlockMesh mesh_in_session(const decompose::Decomposition& blocks, double h, cons
 
 }  // namespace
 
+std::string write_msh(const HexMesh& mesh, double version) {
+  GmshSession session;
+  try {
+    std::vector<std::size_t> tags(mesh.nodes.size());
+    std::vector<double> coords;
+    for (size_t i = 0; i < mesh.nodes.size(); ++i) {
+      tags[i] = i + 1;
+      coords.insert(coords.end(), {mesh.nodes[i].x(), mesh.nodes[i].y(), mesh.nodes[i].z()});
+    }
+    std::map<int, std::vector<std::size_t>> by_block;  // block -> element node tags
+    for (size_t e = 0; e < mesh.hexes.size(); ++e)
+      for (int j = 0; j < 8; ++j) by_block[mesh.block[e].value].push_back(static_cast<std::size_t>(mesh.hexes[e][j]) + 1);
+    bool first = true;
+    std::size_t next_element = 1;
+    for (const auto& [block, nodes] : by_block) {
+      const int entity = gmsh::model::addDiscreteEntity(3, block + 1);
+      if (first) gmsh::model::mesh::addNodes(3, entity, tags, coords);
+      first = false;
+      std::vector<std::size_t> elements(nodes.size() / 8);
+      std::iota(elements.begin(), elements.end(), next_element);
+      next_element += elements.size();
+      gmsh::model::mesh::addElementsByType(entity, 5, elements, nodes);
+      const int group = gmsh::model::addPhysicalGroup(3, {entity}, block + 1);
+      gmsh::model::setPhysicalName(3, group, "block_" + std::to_string(block));
+    }
+    gmsh::option::setNumber("Mesh.MshFileVersion", version);
+    const auto tmp = std::filesystem::temp_directory_path() /
+                     ("medialhex-" + std::to_string(::getpid()) + "-" + std::to_string(mesh.hexes.size()) + ".msh");
+    gmsh::write(tmp.string());
+    return slurp_and_remove(tmp);
+  } catch (...) {
+    throw StageError("hexmesh", "writing the .msh file: " + last_gmsh_error());
+  }
+}
+
 BlockMesh mesh_blocks(const decompose::Decomposition& blocks, double diagonal, const HexMeshParams& params,
                       const Context& ctx) {
+  if (params.mesher == Mesher::Structured) {
+    if (params.msh_version != 4.1 && params.msh_version != 2.2) throw InputError("--msh-version must be 4.1 or 2.2");
+    BlockMesh out = mesh_blocks_structured(blocks, params.size > 0 ? params.size : diagonal / 25, ctx);
+    out.msh = write_msh(out.mesh, params.msh_version);
+    return out;
+  }
   for (const auto& b : blocks.blocks)
     if (b.kind != decompose::BlockKind::Mappable)
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +

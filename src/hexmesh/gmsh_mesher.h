@@ -1,6 +1,8 @@
-// Stage 7b: conformal hex meshing of the mappable blocks with Gmsh's transfinite meshes, after an
-// interval assignment that makes opposite curves of every four-sided face agree. Gmsh's state
-// is global: one mesher at a time in a process.
+// Stage 7b: conformal hex meshing of the mappable blocks, by the structured block mesher
+// (default; logical cubes whose sides are patchworks of faces) or by Gmsh's transfinite meshes
+// (blocks of exactly six four-curve faces), after an interval assignment that makes opposite
+// edges of every side agree; the .msh file is written by Gmsh. Gmsh's state is global: one
+// mesher at a time in a process.
 #pragma once
 #include <string>
 
@@ -10,7 +12,13 @@
 
 namespace mhx::hexmesh {
 
+enum class Mesher : std::uint8_t {
+  Structured = 0,  ///< medialhex's own transfinite interpolation on logical cubes
+  Gmsh = 1,        ///< Gmsh transfinite curves/surfaces/volumes (six-face blocks only)
+};
+
 struct HexMeshParams {
+  Mesher mesher = Mesher::Structured;
   /// Target element size, model units; 0 = the diagonal / 25.
   double size = 0;
   /// Version of the .msh file returned: 4.1 or 2.2.
@@ -25,6 +33,10 @@ struct BlockMesh {
   int curve_classes = 0;     ///< classes of curves that must have the same number of intervals
   int curves = 0;            ///< curves of the block faces
 };
+
+/// \brief The mesh as a Gmsh .msh file of `version` (4.1 or 2.2): one discrete volume and
+/// physical group per block (physical k+1 = block k).
+std::string write_msh(const HexMesh& mesh, double version);
 
 /// \brief Meshes every block of `blocks` (all must be mappable) as one conformal hex mesh.
 /// Throws StageError("hexmesh", …) naming the block that cannot be meshed.

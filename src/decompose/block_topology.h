@@ -1,0 +1,48 @@
+// Internal: the logical cube of a region. Faces of a region that meet smoothly form one logical
+// face (a partition surface is a patchwork of ruled strips; a side of the solid may be split);
+// a region is a mapped block when its logical faces, their common chains of edges and the
+// vertices where three of them meet form a cube. Includes OpenCASCADE: decompose/ and hexmesh/
+// .cpp files only.
+#pragma once
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Solid.hxx>
+#include <TopoDS_Vertex.hxx>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace mhx::decompose {
+
+/// Corners of the cube in HexMesh node order: 0–3 the bottom face, 4–7 the top face.
+/// Edges of the cube as corner pairs; edges 0, 2, 4, 6 run along the first axis (0→1),
+/// 1, 3, 5, 7 along the second (0→3), 8–11 along the third (0→4).
+inline constexpr int kCubeEdges[12][2] = {{0, 1}, {3, 2}, {4, 5}, {7, 6}, {0, 3}, {1, 2},
+                                          {4, 7}, {5, 6}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
+/// \brief A chain of edges from vertex `a` to vertex `b`, in order.
+struct Chain {
+  TopoDS_Vertex a, b;
+  std::vector<TopoDS_Edge> edges;
+};
+
+/// \brief A region as a logical cube, or why it is not one.
+struct CubeTopology {
+  bool ok = false;
+  std::string why;                        ///< when not ok
+  int logical_faces = 0;                  ///< smooth patches of faces
+  std::array<TopoDS_Vertex, 8> corners;   ///< in HexMesh node order, right-handed
+  std::array<Chain, 12> edges;            ///< edges[k] runs from corners[kCubeEdges[k][0]] to [1]
+  /// The OpenCASCADE faces of each side, sides in the order: corners {0,3,7,4}, {1,2,6,5},
+  /// {0,1,5,4}, {3,2,6,7}, {0,1,2,3}, {4,5,6,7}.
+  std::array<std::vector<TopoDS_Face>, 6> sides;
+};
+
+inline constexpr int kCubeSides[6][4] = {{0, 3, 7, 4}, {1, 2, 6, 5}, {0, 1, 5, 4},
+                                         {3, 2, 6, 7}, {0, 1, 2, 3}, {4, 5, 6, 7}};
+
+/// \brief The logical cube of `solid`; faces meeting at less than `smooth_angle` (radians)
+/// between their normals are one logical face.
+CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle);
+
+}  // namespace mhx::decompose

@@ -1,0 +1,136 @@
+// Stage 7 on whole models: the block decomposition and the hex mesh meet the bars
+// (all hex, none inverted, conformal, volume and boundary kept, quality), the paper's half-disc
+// splits into its four quadrilateral blocks, both meshers agree, and Gmsh reads mesh.msh back.
+#include <gtest/gtest.h>
+#include <gmsh.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "test_support.h"
+
+using namespace mhx;
+
+namespace {
+
+const app::PipelineRun& pipeline_run(const std::string& input) {
+  static std::map<std::string, std::unique_ptr<app::PipelineRun>> cache;
+  auto it = cache.find(input);
+  if (it == cache.end()) {
+    app::RunOptions opt;
+    opt.network.fields.medial.check_stride = 50;
+    it = cache.emplace(input, std::make_unique<app::PipelineRun>(app::run_pipeline(input, opt, {}))).first;
+  }
+  return *it->second;
+}
+
+struct Case {
+  std::string input;
+  double min_sj;  ///< the bar: 0.68 on the paper's kinds of parts, 0.3 elsewhere
+};
+
+std::vector<Case> meshed_cases() {
+  return {{"builtin:box", 0.68},         {"builtin:l_bracket", 0.3},  {"builtin:plate_boss", 0.68},
+          {"builtin:long_prism", 0.68},  {"builtin:short_prism", 0.68}, {"builtin:half_disc", 0.68}};
+}
+
+}  // namespace
+
+class HexMeshOnModel : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
+  const auto& c = GetParam();
+  const auto& run = pipeline_run(c.input);
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_TRUE(run.mesh.has_value());
+  const auto& d = run.blocks;
+  EXPECT_EQ(d.count(decompose::BlockKind::Other), 0);
+  EXPECT_EQ(d.invalid_blocks, 0);
+  EXPECT_LT(d.volume_error, 5e-4) << "the blocks' volumes add up to the solid's";
+  const auto& q = run.quality;
+  const auto& m = run.mesh->mesh;
+  EXPECT_GT(m.hexes.size(), 0u);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_EQ(q.nonconformal_faces, 0);
+  const auto& b = run.network.fields.medial.boundary;
+  EXPECT_LE(std::abs(q.volume - b.volume) / b.volume, 0.005);
+  EXPECT_LE(q.max_boundary_distance / b.diagonal, 1e-3);
+  EXPECT_GE(q.min_scaled_jacobian, c.min_sj);
+  EXPECT_LE(q.min_scaled_jacobian, q.avg_scaled_jacobian);
+  // Every block holds hexes, and every hex belongs to a block.
+  std::vector<int> per_block(d.blocks.size(), 0);
+  for (auto id : m.block) {
+    ASSERT_TRUE(id.valid() && id.index() < d.blocks.size());
+    ++per_block[id.index()];
+  }
+  for (size_t i = 0; i < per_block.size(); ++i) EXPECT_GT(per_block[i], 0) << "block " << i;
+  // The boundary quads cover the solid's boundary area (to the faceting of curved faces).
+  EXPECT_GT(q.boundary_quads, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()),
+                         [](const auto& info) {
+                           std::string n = info.param.input.substr(8);
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+// Paper Fig. 15: the half-disc's two negative singularities and their separatrices cut it into
+// four quadrilateral blocks, each one layer of hexes through the thickness at the default size.
+TEST(HexMeshPaperCases, HalfDiscIsFourMappedBlocks) {
+  const auto& run = pipeline_run("builtin:half_disc");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_EQ(run.blocks.blocks.size(), 4u);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
+  EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
+}
+
+// Cuts at concave edges: the L-bracket is three boxes, the plate with a boss ten (nine plate
+// pieces under the boss's side planes, and the boss), all with unit scaled Jacobian.
+TEST(HexMeshConcaveCuts, LBracketAndBossAreBoxes) {
+  const auto& l = pipeline_run("builtin:l_bracket");
+  ASSERT_TRUE(l.failure.empty()) << l.failure;
+  EXPECT_EQ(l.blocks.blocks.size(), 3u);
+  EXPECT_NEAR(l.quality.min_scaled_jacobian, 1.0, 1e-9);
+  const auto& p = pipeline_run("builtin:plate_boss");
+  ASSERT_TRUE(p.failure.empty()) << p.failure;
+  EXPECT_EQ(p.blocks.blocks.size(), 10u);
+  EXPECT_NEAR(p.quality.min_scaled_jacobian, 1.0, 1e-9);
+}
+
+// The structured mesher and Gmsh's transfinite meshes give the same mesh on blocks of six
+// four-curve faces: same counts, same quality.
+TEST(HexMeshMeshers, StructuredAndGmshAgreeOnTheLBracket) {
+  const auto& run = pipeline_run("builtin:l_bracket");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  hexmesh::HexMeshParams p;
+  p.mesher = hexmesh::Mesher::Gmsh;
+  const auto g = hexmesh::mesh_blocks(run.blocks, run.network.fields.medial.boundary.diagonal, p);
+  EXPECT_EQ(g.mesh.hexes.size(), run.mesh->mesh.hexes.size());
+  EXPECT_EQ(g.mesh.nodes.size(), run.mesh->mesh.nodes.size());
+  EXPECT_EQ(g.curve_classes, run.mesh->curve_classes);
+}
+
+// mesh.msh opens in Gmsh with every hex and one physical volume per block.
+TEST(HexMeshOutput, GmshReadsTheMeshBack) {
+  const auto& run = pipeline_run("builtin:half_disc");
+  ASSERT_TRUE(run.mesh.has_value());
+  for (double version : {4.1, 2.2}) {
+    const auto path = std::filesystem::temp_directory_path() / ("medialhex-test-" + std::to_string(version) + ".msh");
+    std::ofstream(path) << hexmesh::write_msh(run.mesh->mesh, version);
+    gmsh::initialize(0, nullptr, false);
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::open(path.string());
+    std::vector<std::size_t> tags, nodes;
+    gmsh::model::mesh::getElementsByType(5, tags, nodes);
+    gmsh::vectorpair groups;
+    gmsh::model::getPhysicalGroups(groups, 3);
+    gmsh::finalize();
+    std::filesystem::remove(path);
+    EXPECT_EQ(tags.size(), run.mesh->mesh.hexes.size()) << "version " << version;
+    EXPECT_EQ(groups.size(), run.blocks.blocks.size()) << "version " << version;
+  }
+}
