@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO ?= builtin:short_prism:n=5
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench compare clean
 
 all: build
 
@@ -19,8 +19,8 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/src/app/medialhex network $(DEMO) -o out/demo
-	@echo "open out/demo/*.vtu in ParaView; report: out/demo/report.json"
+	$(BUILD)/src/app/medialhex run $(DEMO) -o out/demo
+	@echo "open out/demo/*.vtu in ParaView, out/demo/mesh.msh in Gmsh; report: out/demo/report.json"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -29,6 +29,9 @@ bench: build
 	$(BUILD)/bench/bench_medial
 	$(BUILD)/bench/bench_fields
 	$(BUILD)/bench/bench_network
+
+compare: build
+	$(BUILD)/bench/compare_gmsh
 
 clean:
 	rm -rf $(BUILD) out

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 #include "app/pipeline.h"
 #include "core/error.h"
@@ -103,6 +104,11 @@ int main(int argc, char** argv) {
   run->add_option("--msh-version", run_opts.mesh.msh_version, "mesh.msh format: 4.1 or 2.2")
       ->check(CLI::IsMember({4.1, 2.2}))
       ->capture_default_str();
+  std::map<std::string, mhx::hexmesh::Mesher> meshers{{"structured", mhx::hexmesh::Mesher::Structured},
+                                                      {"gmsh", mhx::hexmesh::Mesher::Gmsh}};
+  run->add_option("--mesher", run_opts.mesh.mesher,
+                  "structured (default: logical cubes) or gmsh (Gmsh transfinite, six-face blocks only)")
+      ->transform(CLI::CheckedTransformer(meshers, CLI::ignore_case));
   run->add_option("--spacing", run_opts.network.fields.medial.medial.spacing, "boundary sample spacing / diagonal")
       ->check(CLI::Range(1e-4, 0.5))
       ->capture_default_str();

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/error.h"
 #include "io/fields_io.h"
@@ -221,7 +222,9 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
   }
   int skipped = 0;
   run.partition_faces = geometry::make_ruled_faces(
-      geometry::simplify_strips(strips, options.face_tolerance * b.diagonal), &skipped);
+      geometry::simplify_strips(geometry::merge_flat_pairs(strips, options.face_tolerance * b.diagonal),
+                                options.face_tolerance * b.diagonal),
+      &skipped, options.face_tolerance * b.diagonal);
   r["time"]["partition_s"] = t_part.seconds();
   r["partition"] = {{"surfaces", surfaces},
                     {"boundary_lines", run.partition.boundary_lines.size()},
@@ -275,6 +278,7 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
                    {"volume_error", d.volume_error},
                    {"fuzzy", d.fuzzy}};
 
+    if (!d.problem.empty()) throw StageError("decompose", d.problem);
     Stopwatch t_mesh;
     run.mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
     r["time"]["hexmesh_s"] = t_mesh.seconds();
@@ -297,8 +301,22 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
                 {"max_boundary_distance", q.max_boundary_distance / diag},
                 {"boundary_quads", q.boundary_quads},
                 {"nonconformal_faces", q.nonconformal_faces}};
+    if (q.inverted > 0 || q.nonconformal_faces > 0) {
+      std::set<int> bad;
+      const auto& m = run.mesh->mesh;
+      for (size_t e = 0; e < m.hexes.size(); ++e) {
+        std::array<geometry::Vec3, 8> x;
+        for (int j = 0; j < 8; ++j) x[j] = m.nodes[m.hexes[e][j]];
+        if (hexmesh::scaled_jacobian(x) <= 0) bad.insert(m.block[e].value);
+      }
+      std::string which;
+      for (int b : bad) which += (which.empty() ? "" : ", ") + std::to_string(b);
+      throw StageError("hexmesh", std::to_string(q.inverted) + " inverted hexes" +
+                                      (which.empty() ? "" : " (blocks " + which + ")") + " and " +
+                                      std::to_string(q.nonconformal_faces) + " non-conformal faces");
+    }
   } catch (const StageError& e) {
-    run.mesh.reset();
+    if (e.stage != "hexmesh" || !r.contains("hex")) run.mesh.reset();  // a bad mesh is kept to be looked at
     run.failure = e.what();
     r["error"] = run.failure;
   }

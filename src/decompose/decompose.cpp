@@ -347,7 +347,7 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
 
   SplitResult best;
   double best_err = 1e300;
-  for (double rel = params.fuzzy; rel <= 1.001e-3; rel *= 10) {
+  for (double rel : params.fuzzy) {
     ctx.report("decompose", 0);
     const double fuzzy = rel * boundary.diagonal;
     const auto t0 = std::chrono::steady_clock::now();
@@ -370,7 +370,11 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     }
     if (best.invalid == 0 && best_err < params.volume_tolerance) break;
   }
-  if (!best.ok) throw StageError("decompose", "the splitter failed at every fuzzy value up to 1e-3 of the diagonal");
+  if (!best.ok) throw StageError("decompose", "the splitter failed at every fuzzy value tried");
+  if (best.invalid > 0 || best_err > params.volume_tolerance)
+    out.problem = "no fuzzy value gave a usable split; the best left " + std::to_string(best.invalid) +
+                  " invalid regions and missed " + std::to_string(100 * best_err) +
+                  " % of the solid's volume (partition faces that overlap or leave gaps)";
   // Slivers (two cuts that nearly coincide) hold no hex: drop them; their neighbours' faces
   // towards them are parts of larger logical faces.
   const double sliver = params.sliver_volume * solid_volume;

@@ -66,9 +66,10 @@ class BlockShapes {
 };
 
 struct DecomposeParams {
-  /// Fuzzy value of the splitter relative to the diagonal; tried ×10 (up to 1e-3) while the
-  /// result is not accepted (below).
-  double fuzzy = 1e-6;
+  /// Fuzzy values of the splitter relative to the diagonal, tried in this order until the
+  /// result is accepted (below). The partition faces follow their strips to about 1e-3 of the
+  /// diagonal, so the first tries are that loose; tight ones are slow where faces nearly meet.
+  std::vector<double> fuzzy = {1e-4, 1e-3, 1e-5, 0};
   /// A split is accepted when its regions are valid and their volumes add up to the solid's
   /// within this fraction.
   double volume_tolerance = 5e-4;
@@ -95,12 +96,15 @@ struct Decomposition {
   double fuzzy = 0;         ///< fuzzy value used, model units
   double volume_error = 0;  ///< |Σ block volumes − solid volume| / solid volume
   int invalid_blocks = 0;   ///< blocks BRepCheck_Analyzer rejects
+  /// Why the split is not usable (empty when it is): the regions are kept to be looked at.
+  std::string problem;
   double smooth_angle = 0;  ///< radians: faces meeting at less are one logical face (as classified)
   int count(BlockKind kind) const;
 };
 
 /// \brief Splits `solid` by `cuts` (and, if asked, the planes at its concave edges) and
-/// classifies the regions. Throws StageError("decompose", …) when the splitter gives nothing usable.
+/// classifies the regions. Throws StageError("decompose", …) when the splitter gives nothing;
+/// a split it cannot accept is returned with `problem` set.
 Decomposition decompose_solid(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
                               const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx = {});
 

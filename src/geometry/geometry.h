@@ -1,6 +1,7 @@
 // Stage 1: read a solid (STEP / IGES / BREP file, or a built-in model) and build its boundary
 // model; exact closest-point queries on the CAD geometry. OpenCASCADE stays inside the .cpp files.
 #pragma once
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,10 @@ class Solid {
 /// \brief Loads `spec`: a path ending in .step/.stp/.iges/.igs/.brep, or `builtin:NAME[:k=v,...]`.
 /// Throws InputError with one line naming the input and the problem.
 Solid load_solid(const std::string& spec, const Context& ctx = {});
+
+/// \brief Writes the solid in OpenCASCADE's BREP format (for other tools, e.g. Gmsh). Throws
+/// std::runtime_error on failure.
+void write_brep(const Solid& solid, const std::filesystem::path& path);
 
 struct BoundaryParams {
   /// Edges whose face normals differ by less than this are smooth (tangent-continuous), degrees.

@@ -176,4 +176,8 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
   }
 }
 
+void write_brep(const Solid& solid, const std::filesystem::path& path) {
+  if (!BRepTools::Write(solid.impl().shape, path.string().c_str())) throw std::runtime_error("cannot write " + path.string());
+}
+
 }  // namespace mhx::geometry

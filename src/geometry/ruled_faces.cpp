@@ -4,6 +4,12 @@
 #include "geometry/occ_faces.h"
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <gp_Pln.hxx>
+#include <Eigen/Eigenvalues>
+#include <map>
+#include <tuple>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepFill.hxx>
 #include <BRepGProp.hxx>
@@ -98,6 +104,35 @@ void douglas_peucker(const std::vector<Eigen::Vector3d>& pts, size_t first, size
 
 }  // namespace
 
+std::vector<RuledStrip> merge_flat_pairs(const std::vector<RuledStrip>& strips, double tol) {
+  std::vector<char> used(strips.size(), 0);
+  std::vector<RuledStrip> out;
+  for (size_t i = 0; i < strips.size(); ++i) {
+    if (used[i]) continue;
+    const auto& si = strips[i];
+    for (size_t j = i + 1; j < strips.size() && !used[i]; ++j) {
+      const auto& sj = strips[j];
+      if (used[j] || sj.id != si.id || sj.a != si.a || sj.b.size() != si.b.size() || si.a.size() < 2) continue;
+      bool flat = true;
+      for (size_t k = 0; k < si.a.size() && flat; ++k) {
+        const Eigen::Vector3d d = sj.b[k] - si.b[k];
+        const double len2 = d.squaredNorm();
+        if (!(len2 > 0)) {
+          flat = false;
+          break;
+        }
+        const double t = (si.a[k] - si.b[k]).dot(d) / len2;
+        flat = t > 0 && t < 1 && (si.a[k] - (si.b[k] + t * d)).norm() <= tol;
+      }
+      if (!flat) continue;
+      used[i] = used[j] = 1;
+      out.push_back({si.b, sj.b, si.id});
+    }
+    if (!used[i]) out.push_back(si);
+  }
+  return out;
+}
+
 std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, double tol) {
   std::vector<std::vector<char>> keep(strips.size());
   for (size_t i = 0; i < strips.size(); ++i) {
@@ -125,10 +160,81 @@ std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, d
   return out;
 }
 
-FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped) {
+namespace {
+
+/// The plane through points (centre, unit normal) and their largest distance to it.
+std::tuple<Eigen::Vector3d, Eigen::Vector3d, double> fit_plane(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) c += p;
+  c /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) cov += (p - c) * (p - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d n = eig.eigenvectors().col(0).normalized();
+  double dev = 0;
+  for (const auto& p : pts) dev = std::max(dev, std::abs((p - c).dot(n)));
+  return {c, n, dev};
+}
+
+/// A planar face bounded by the polygon a[0..n], b[n..0] (repeated points skipped); null if none.
+TopoDS_Face planar_strip(const RuledStrip& s, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double tol) {
+  std::vector<Eigen::Vector3d> ring;
+  auto add = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p - (p - c).dot(n) * n;
+    if (ring.empty() || (ring.back() - q).norm() > tol) ring.push_back(q);
+  };
+  for (const auto& p : s.a) add(p);
+  for (auto it = s.b.rbegin(); it != s.b.rend(); ++it) add(*it);
+  while (ring.size() > 1 && (ring.back() - ring.front()).norm() <= tol) ring.pop_back();
+  if (ring.size() < 3) return {};
+  BRepBuilderAPI_MakePolygon poly;
+  for (const auto& q : ring) poly.Add(gp_Pnt(q.x(), q.y(), q.z()));
+  poly.Close();
+  if (!poly.IsDone()) return {};
+  const gp_Pln plane(gp_Pnt(c.x(), c.y(), c.z()), gp_Dir(n.x(), n.y(), n.z()));
+  BRepBuilderAPI_MakeFace mf(plane, poly.Wire(), true);
+  if (!mf.IsDone()) return {};
+  const TopoDS_Face f = mf.Face();
+  return BRepCheck_Analyzer(f).IsValid() ? f : TopoDS_Face();
+}
+
+}  // namespace
+
+FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, double planar_tol) {
   auto impl = std::make_shared<FaceSetImpl>();
   int skip = 0;
-  for (const auto& s : strips) {
+  // Planar groups first: every strip of a coplanar id becomes a polygon on the one plane.
+  std::vector<char> done(strips.size(), 0);
+  if (planar_tol > 0) {
+    std::map<int, std::vector<size_t>> by_id;
+    for (size_t i = 0; i < strips.size(); ++i) by_id[strips[i].id].push_back(i);
+    for (const auto& [id, members] : by_id) {
+      std::vector<Eigen::Vector3d> pts;
+      for (size_t i : members) pts.insert(pts.end(), strips[i].a.begin(), strips[i].a.end()),
+                                pts.insert(pts.end(), strips[i].b.begin(), strips[i].b.end());
+      if (pts.size() < 3) continue;
+      const auto [c, n, dev] = fit_plane(pts);
+      if (dev > planar_tol) continue;
+      std::vector<TopoDS_Face> faces;
+      for (size_t i : members) {
+        try {
+          faces.push_back(planar_strip(strips[i], c, n, 1e-9 + 1e-6 * planar_tol));
+        } catch (const Standard_Failure&) {
+          faces.emplace_back();
+        }
+      }
+      // All or nothing per id, so that an id's faces are all on its plane.
+      if (std::any_of(faces.begin(), faces.end(), [](const TopoDS_Face& f) { return f.IsNull(); })) continue;
+      for (size_t k = 0; k < members.size(); ++k) {
+        impl->faces.push_back(faces[k]);
+        impl->ids.push_back(id);
+        done[members[k]] = 1;
+      }
+    }
+  }
+  for (size_t si = 0; si < strips.size(); ++si) {
+    if (done[si]) continue;
+    const auto& s = strips[si];
     if (s.a.size() < 2 || s.a.size() != s.b.size()) {
       ++skip;
       continue;

@@ -39,6 +39,12 @@ class FaceSet {
   std::shared_ptr<const FaceSetImpl> impl_;
 };
 
+/// \brief Pairs of strips on the same medial polyline whose boundary lines lie on opposite
+/// sides of it, in line with it to `tol` (a plate's mid-surface strips to its two faces), made
+/// one strip between the two boundary lines. Two faces meeting flat along a shared edge are the
+/// worst case of OpenCASCADE's surface–surface intersection; one face has no such edge.
+std::vector<RuledStrip> merge_flat_pairs(const std::vector<RuledStrip>& strips, double tol);
+
 /// \brief The strips with points dropped where both polylines stay within `tol` of their chords
 /// (Douglas–Peucker on each, indices merged). Strips with the same medial polyline `a` keep the
 /// same indices, so their faces still share that edge.
@@ -46,6 +52,9 @@ std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, d
 
 /// \brief One ruled face per strip; strips that give no face (too short, degenerate) are
 /// skipped and counted in `skipped`.
-FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped = nullptr);
+/// When `planar_tol` > 0, the strips of one id whose points all lie within `planar_tol` of one
+/// plane are projected onto it and made planar polygon faces instead (OpenCASCADE intersects
+/// planes analytically; two B-spline faces meeting flat along an edge cost it minutes).
+FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped = nullptr, double planar_tol = 0);
 
 }  // namespace mhx::geometry

@@ -363,6 +363,23 @@ class Tracer {
     return std::max(params_.join_distance * radius_at(m, p), 0.5 * m.mean_edge);
   }
 
+  /// Moves the last stretch of the polyline (10 gaps long, at most half of it) towards c, each
+  /// point by the gap times how close it is to c along the line, so that it runs into c.
+  static void bend_towards(Streamline& sl, const Vec3& c) {
+    const Vec3 delta = c - sl.polyline.back();
+    const double g = delta.norm();
+    double total = 0;
+    for (size_t i = 1; i < sl.polyline.size(); ++i) total += (sl.polyline[i] - sl.polyline[i - 1]).norm();
+    const double span = std::min(10 * g, 0.5 * total);
+    if (!(span > 0)) return;
+    double from_end = 0;
+    for (size_t i = sl.polyline.size() - 1; i > 0; --i) {
+      if (i + 1 < sl.polyline.size()) from_end += (sl.polyline[i + 1] - sl.polyline[i]).norm();
+      if (from_end >= span) break;
+      sl.polyline[i] += (1 - (from_end + g) / (span + g)) * delta;
+    }
+  }
+
   /// Ends the piece where it came near another streamline or a singular point (true if so).
   bool try_join(int piece, const SurfaceMesh& m, const SurfacePoint& p, double travelled) {
     auto& sl = net_.streamlines[piece];
@@ -374,7 +391,13 @@ class Tracer {
       if (key.first != sl.surface.value) continue;
       if (l == sl.singularity && travelled < 2 * guard) continue;
       const Vec3 c = sing_.lines[l].polyline.size() == 3 ? sing_.lines[l].polyline[1] : sing_.lines[l].polyline.front();
-      if ((c - p.x).norm() < r && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) {
+      const double gap = (c - p.x).norm();
+      // Heading for another singular point: captured within a cone around the direction.
+      const bool heading = l != sl.singularity && gap < params_.singular_capture * travelled && sl.polyline.size() >= 2 &&
+                           (p.x - sl.polyline[sl.polyline.size() - 2]).normalized().dot((c - p.x) / gap) >
+                               std::cos(kPi / 4);
+      if ((gap < r && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
+        if (heading && gap >= r) bend_towards(sl, c);
         sl.polyline.push_back(c);
         sl.radius.push_back(radius_at(m, {key.second, c}));
         triangles_[piece].push_back(key.second);
@@ -429,8 +452,20 @@ class Tracer {
       if (static_cast<int>(i) == piece || other.end != LineEnd::Singularity || other.end_target != sl.singularity ||
           other.surface != sl.surface || other.polyline.size() < 3)
         continue;
-      const Vec3 from = other.polyline[other.polyline.size() - 2] - other.polyline.back();
-      if (from.norm() > 0 && from.normalized().dot(out) > std::cos(30 * kPi / 180)) {
+      // The direction it arrives from, over its last few points (its last step may be a snap).
+      const Vec3 from = other.polyline[other.polyline.size() - std::min<size_t>(5, other.polyline.size())] -
+                        other.polyline.back();
+      // The separatrix traced from the other end: within 45° of this root, and nearer to it
+      // than to any sibling root (a capture bends the arriving line's last stretch).
+      if (from.norm() <= 0) continue;
+      const double cos_this = from.normalized().dot(out);
+      bool nearest = true;
+      for (int sib : net_.roots[sl.singularity]) {
+        const auto& o = net_.streamlines[sib];
+        if (sib == piece || o.polyline.size() < 2) continue;
+        if (from.normalized().dot((o.polyline[1] - o.polyline.front()).normalized()) > cos_this) nearest = false;
+      }
+      if (nearest && cos_this > std::cos(45 * kPi / 180)) {
         // It is that line: this root keeps only the singular point, where the other ends.
         sl.polyline.resize(1);
         sl.radius.resize(1);

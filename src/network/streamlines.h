@@ -50,6 +50,10 @@ struct NetworkParams {
   double step = 0.5;
   /// Streamlines closer than this times the local radius are joined (paper: r/3).
   double join_distance = 1.0 / 3.0;
+  /// A trace that heads for another singular point ends there once it is within this times
+  /// the length it has travelled (and the point is ahead, within 45°): near singular points the
+  /// field turns fast and a separatrix traced from one end misses the other by a few degrees.
+  double singular_capture = 0.15;
   /// A trace ends on the boundary where the radius drops below this times the medial spacing.
   double boundary_radius = 0.5;
   /// A border away from every medial edge is the boundary if the radius there is below this

@@ -146,6 +146,54 @@ TEST(Cli, NetworkWritesFilesAndReportKeys) {
   EXPECT_FALSE(fs::exists(none));
 }
 
+TEST(Cli, RunWritesBlocksMeshAndReportKeys) {
+  const fs::path out = fresh_dir("run_bracket");
+  const Result r = run("run builtin:l_bracket -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"medial_surfaces.vtu", "network.vtu", "partition_surfaces.brep", "blocks.step", "blocks.vtu",
+                        "mesh.msh", "mesh.vtu", "report.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  for (const char* k : {"count", "mappable", "swept", "other"}) EXPECT_TRUE(rep["blocks"].contains(k)) << k;
+  for (const char* k : {"count", "min_scaled_jacobian", "avg_scaled_jacobian", "inverted", "volume_error",
+                        "max_boundary_distance", "nonconformal_faces"})
+    EXPECT_TRUE(rep["hex"].contains(k)) << k;
+  for (const char* k : {"medial_s", "network_s", "decompose_s", "hexmesh_s", "quality_s"})
+    EXPECT_TRUE(rep["time"].contains(k)) << k;
+  EXPECT_EQ(rep["blocks"]["count"], 3);
+  EXPECT_EQ(rep["hex"]["inverted"], 0);
+  // A progress line per stage, and the summary on stdout.
+  for (const char* stage : {"medial", "decompose", "hexmesh"}) EXPECT_NE(r.err.find(stage), std::string::npos) << stage;
+  EXPECT_NE(r.out.find("hexes"), std::string::npos);
+  EXPECT_NE(slurp(out / "mesh.vtu").find("Name=\"scaled_jacobian\""), std::string::npos);
+  EXPECT_NE(slurp(out / "blocks.vtu").find("Name=\"kind\""), std::string::npos);
+  EXPECT_EQ(slurp(out / "mesh.msh").rfind("$MeshFormat\n4.1", 0), 0u);
+  // Same input, same mesh; --msh-version 2.2 for older readers.
+  const fs::path again = fresh_dir("run_bracket_again");
+  ASSERT_EQ(run("run builtin:l_bracket -q --msh-version 2.2 -o " + again.string()).code, 0);
+  EXPECT_EQ(slurp(out / "mesh.vtu"), slurp(again / "mesh.vtu"));
+  EXPECT_EQ(slurp(again / "mesh.msh").rfind("$MeshFormat\n2.2", 0), 0u);
+  EXPECT_NE(run("run builtin:l_bracket -q --msh-version 3 -o " + again.string()).code, 0);
+}
+
+// A model stage 7 cannot decompose yet (the block's through hole needs cuts the medial field
+// does not give): one line naming the stage and the region, exit 4, the earlier stages' files kept.
+TEST(Cli, RunThatCannotDecomposeSaysWhereAndKeepsEarlierStages) {
+  const fs::path out = fresh_dir("run_hole");
+  const Result r = run("run builtin:block_hole -o " + out.string());
+  EXPECT_EQ(r.code, 4);
+  const auto lines = error_lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_NE(lines[0].find("hexmesh"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("region 0"), std::string::npos) << lines[0];
+  for (const char* f : {"medial_surfaces.vtu", "crosses.vtu", "network.vtu", "blocks.vtu", "report.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "mesh.msh"));
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(rep["blocks"]["other"], 1);
+  EXPECT_NE(rep["error"].get<std::string>().find("region 0"), std::string::npos);
+}
+
 TEST(Cli, ModelsListsEveryBuiltinWithParameters) {
   const Result r = run("models");
   ASSERT_EQ(r.code, 0);

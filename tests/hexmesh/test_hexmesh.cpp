@@ -32,8 +32,17 @@ struct Case {
 };
 
 std::vector<Case> meshed_cases() {
-  return {{"builtin:box", 0.68},         {"builtin:l_bracket", 0.3},  {"builtin:plate_boss", 0.68},
-          {"builtin:long_prism", 0.68},  {"builtin:short_prism", 0.68}, {"builtin:half_disc", 0.68}};
+  return {{"builtin:box", 0.68},
+          {"builtin:l_bracket", 0.3},
+          {"builtin:plate_boss", 0.68},
+          {"builtin:long_prism", 0.68},
+          {"builtin:short_prism", 0.68},
+          {"builtin:long_prism:n=5", 0.68},
+          {"builtin:short_prism:n=5", 0.68},
+          {"builtin:half_disc", 0.68},
+          {test::model_path("hexme/s01o_cube.step"), 0.3},
+          {test::model_path("hexme/s02o_prism.step"), 0.3},
+          {test::model_path("hexme/s03o_pentagon.step"), 0.3}};
 }
 
 }  // namespace
@@ -72,11 +81,29 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
 
 INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()),
                          [](const auto& info) {
-                           std::string n = info.param.input.substr(8);
+                           const auto& in = info.param.input;
+                           std::string n = in.rfind("builtin:", 0) == 0 ? in.substr(8)
+                                                                        : std::filesystem::path(in).stem().string();
                            for (char& ch : n)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
                          });
+
+// The models stage 7 cannot do yet, each with the stage and reason it stops at: the pipeline
+// ends with that message, not with a wrong mesh. A ratchet: when one of them starts to work,
+// move it to the list above.
+TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
+  const std::vector<std::pair<std::string, std::string>> gaps = {
+      {"builtin:block_hole", "hexmesh: region 0 is other"},
+      {"builtin:flip_prism", "decompose: no fuzzy value"},
+      {"builtin:disc", "decompose: no fuzzy value"},
+      {"builtin:plate_holes", "decompose: no fuzzy value"}};
+  for (const auto& [input, why] : gaps) {
+    const auto& run = pipeline_run(input);
+    EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
+    EXPECT_FALSE(run.mesh.has_value()) << input;
+  }
+}
 
 // Paper Fig. 15: the half-disc's two negative singularities and their separatrices cut it into
 // four quadrilateral blocks, each one layer of hexes through the thickness at the default size.

@@ -184,9 +184,15 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
   const auto& faces = c.run.partition_faces;
   EXPECT_EQ(faces.invalid(), 0);
   double mesh_area = 0;
-  std::size_t strips = 0;
-  for (const auto& ps : part.surfaces) mesh_area += ps.area, strips += ps.strips.size();
-  EXPECT_EQ(faces.size(), strips);
+  std::vector<geometry::RuledStrip> strips;
+  for (const auto& ps : part.surfaces) {
+    mesh_area += ps.area;
+    for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id});
+  }
+  // One face per strip, or per flat pair of strips made one (a plate's strips to its two faces).
+  const double tol = app::NetworkOptions{}.face_tolerance * c.run.fields.medial.boundary.diagonal;
+  EXPECT_EQ(faces.size(), geometry::merge_flat_pairs(strips, tol).size());
+  EXPECT_LE(faces.size(), strips.size());
   EXPECT_NEAR(faces.area(), mesh_area, 0.03 * mesh_area + 1e-12);
   std::set<int> used;
   for (const auto& s : net.streamlines)
