@@ -21,6 +21,15 @@ namespace mhx::decompose {
 
 namespace {
 
+gp_Pnt edge_middle(const TopoDS_Edge& e) {
+  BRepAdaptor_Curve c(e);
+  return c.Value(0.5 * (c.FirstParameter() + c.LastParameter()));
+}
+
+int find(std::vector<int>& parent, int i) { return parent[i] == i ? i : parent[i] = find(parent, parent[i]); }
+
+}  // namespace
+
 gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p) {
   BRepAdaptor_Surface s(face);
   ShapeAnalysis_Surface sas(BRep_Tool::Surface(face));
@@ -32,16 +41,8 @@ gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p) {
   return n;
 }
 
-gp_Pnt edge_middle(const TopoDS_Edge& e) {
-  BRepAdaptor_Curve c(e);
-  return c.Value(0.5 * (c.FirstParameter() + c.LastParameter()));
-}
-
-int find(std::vector<int>& parent, int i) { return parent[i] == i ? i : parent[i] = find(parent, parent[i]); }
-
-}  // namespace
-
-CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle) {
+CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle,
+                           const TopTools_DataMapOfShapeInteger& origin) {
   CubeTopology out;
   TopTools_IndexedMapOfShape faces, vertices;
   TopExp::MapShapes(solid, TopAbs_FACE, faces);
@@ -68,10 +69,16 @@ CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle) {
     if (fs.size() != 2) continue;  // a seam (one face) or a non-manifold edge
     const int a = *fs.begin(), b = *fs.rbegin();
     edge_pair[e] = {a, b};
-    const gp_Pnt p = edge_middle(edge);
-    const gp_Vec na = outward_normal(oriented[a], p), nb = outward_normal(oriented[b], p);
-    if (na.Magnitude() > 0 && nb.Magnitude() > 0 && na.Angle(nb) < smooth_angle)
-      parent[find(parent, a)] = find(parent, b);
+    const int ka = origin.IsBound(oriented[a]) ? origin.Find(oriented[a]) : -1;
+    const int kb = origin.IsBound(oriented[b]) ? origin.Find(oriented[b]) : -1;
+    if (ka != kb) continue;
+    bool same = ka >= 0;
+    if (!same) {
+      const gp_Pnt p = edge_middle(edge);
+      const gp_Vec na = outward_normal(oriented[a], p), nb = outward_normal(oriented[b], p);
+      same = na.Magnitude() > 0 && nb.Magnitude() > 0 && na.Angle(nb) < smooth_angle;
+    }
+    if (same) parent[find(parent, a)] = find(parent, b);
   }
   std::map<int, int> patch_of_root;
   std::vector<int> patch(nf);

@@ -4,10 +4,13 @@
 // vertices where three of them meet form a cube. Includes OpenCASCADE: decompose/ and hexmesh/
 // .cpp files only.
 #pragma once
+#include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Solid.hxx>
 #include <TopoDS_Vertex.hxx>
+#include <gp_Pnt.hxx>
+#include <gp_Vec.hxx>
 #include <array>
 #include <string>
 #include <vector>
@@ -41,8 +44,15 @@ struct CubeTopology {
 inline constexpr int kCubeSides[6][4] = {{0, 3, 7, 4}, {1, 2, 6, 5}, {0, 1, 5, 4},
                                          {3, 2, 6, 7}, {0, 1, 2, 3}, {4, 5, 6, 7}};
 
-/// \brief The logical cube of `solid`; faces meeting at less than `smooth_angle` (radians)
-/// between their normals are one logical face.
-CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle);
+/// \brief Outward unit normal of `face` (oriented as in its solid) at the point of it nearest
+/// `p`; zero where the surface has none.
+gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p);
+
+/// \brief The logical cube of `solid`. `origin` tells where each face came from: faces cut from
+/// one partition surface (the same key ≥ 0) are one logical face where they meet; faces of the
+/// solid's own boundary (key −1, or not in the map) are one logical face where they meet at
+/// less than `smooth_angle` (radians) between their normals; faces of different origins never.
+CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle,
+                           const TopTools_DataMapOfShapeInteger& origin);
 
 }  // namespace mhx::decompose

@@ -121,18 +121,6 @@ BlockFace classify_face(const TopoDS_Face& face, double corner_angle) {
   return out;
 }
 
-/// Outward unit normal of `face` at the point of it nearest `p`.
-gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p) {
-  BRepAdaptor_Surface s(face);
-  ShapeAnalysis_Surface sas(BRep_Tool::Surface(face));
-  const gp_Pnt2d uv = sas.ValueOfUV(p, 1e-7);
-  BRepLProp_SLProps props(s, uv.X(), uv.Y(), 1, 1e-9);
-  if (!props.IsNormalDefined()) return {};
-  gp_Vec n(props.Normal());
-  if (face.Orientation() == TopAbs_REVERSED) n.Reverse();
-  return n;
-}
-
 /// Whether the solid's boundary is concave at `edge` between faces `f1` and `f2` (both
 /// oriented as in the solid). The face lies to the left of its oriented edges seen from the
 /// outward normal, so n1 × t points into f1; it is concave where that runs out along n2.
@@ -227,13 +215,14 @@ TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, int& dropped) {
 
 double volume_of(const TopoDS_Shape& s, gp_Pnt* centre = nullptr) {
   GProp_GProps props;
-  BRepGProp::VolumeProperties(s, props);
+  BRepGProp::VolumeProperties(s, props, 1e-7);  // adaptive integration
   if (centre) *centre = props.CentreOfMass();
   return props.Mass();
 }
 
 /// Mappable, swept or other, from the faces and their adjacency in the block.
-void classify_block(const TopoDS_Solid& solid, double corner_angle, double smooth_angle, Block& block) {
+void classify_block(const TopoDS_Solid& solid, double corner_angle, double smooth_angle,
+                    const TopTools_DataMapOfShapeInteger& origin, Block& block) {
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(solid, TopAbs_FACE, faces);
   const int nf = faces.Extent();
@@ -251,7 +240,7 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, double smoot
       return;
     }
   auto four = [&](int i) { return block.faces[i].corners == 4; };
-  const CubeTopology cube = cube_topology(solid, smooth_angle);
+  const CubeTopology cube = cube_topology(solid, smooth_angle, origin);
   block.logical_faces = cube.logical_faces;
   if (cube.ok) {
     block.kind = BlockKind::Mappable;
@@ -297,17 +286,20 @@ void triangulate_block(const TopoDS_Solid& solid, Block& block) {
 
 struct SplitResult {
   std::vector<TopoDS_Solid> solids;
+  TopTools_DataMapOfShapeInteger origin;  ///< split images of the tools -> their keys
   int internal = 0;
   double volume = 0;
   int invalid = 0;
   bool ok = false;
 };
 
-SplitResult split(const TopoDS_Shape& solid, const TopTools_ListOfShape& tools, double fuzzy) {
+SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_Face, int>>& tool_faces,
+                  double fuzzy) {
   SplitResult out;
   try {
-    TopTools_ListOfShape args;
+    TopTools_ListOfShape args, tools;
     args.Append(solid);
+    for (const auto& [f, key] : tool_faces) tools.Append(f);
     BRepAlgoAPI_Splitter splitter;
     splitter.SetArguments(args);
     splitter.SetTools(tools);
@@ -315,6 +307,11 @@ SplitResult split(const TopoDS_Shape& solid, const TopTools_ListOfShape& tools, 
     splitter.SetRunParallel(false);
     splitter.Build();
     if (splitter.HasErrors() || !splitter.IsDone()) return out;
+    for (const auto& [f, key] : tool_faces) {
+      const TopTools_ListOfShape& images = splitter.Modified(f);
+      if (images.IsEmpty()) out.origin.Bind(f, key);
+      for (const auto& im : images) out.origin.Bind(im, key);
+    }
     for (TopExp_Explorer s(splitter.Shape(), TopAbs_SOLID); s.More(); s.Next()) {
       TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), out.internal);
       out.volume += volume_of(piece);
@@ -334,12 +331,17 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
                               const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx) {
   const TopoDS_Shape& shape = solid.impl().shape;
   Decomposition out;
-  TopTools_ListOfShape tools;
-  for (const auto& f : cuts.impl().faces) tools.Append(f);
+  // Each tool face with the key of what it cuts along: its partition surface, or a plane.
+  std::vector<std::pair<TopoDS_Face, int>> tools;
+  int max_id = -1;
+  for (size_t i = 0; i < cuts.size(); ++i) {
+    tools.emplace_back(cuts.impl().faces[i], cuts.impl().ids[i]);
+    max_id = std::max(max_id, cuts.impl().ids[i]);
+  }
   out.tool_faces = static_cast<int>(cuts.size());
   if (params.cut_concave) {
     const auto planes = concave_planes(shape, boundary);
-    for (const auto& f : planes) tools.Append(f);
+    for (const auto& f : planes) tools.emplace_back(f, ++max_id);
     out.cut_planes = static_cast<int>(planes.size());
   }
   const double solid_volume = volume_of(shape);
@@ -351,15 +353,15 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     ctx.report("decompose", 0);
     const double fuzzy = rel * boundary.diagonal;
     const auto t0 = std::chrono::steady_clock::now();
-    SplitResult r = tools.IsEmpty() ? SplitResult{{TopoDS::Solid(shape)}, 0, solid_volume, 0, true}
-                                    : split(shape, tools, fuzzy);
+    SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, 0, solid_volume, 0, true}
+                                  : split(shape, tools, fuzzy);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!r.ok) {
       ctx.info("decompose: the splitter failed with fuzzy value " + std::to_string(rel) + " of the diagonal");
       continue;
     }
     const double err = std::abs(r.volume - solid_volume) / solid_volume;
-    if (!tools.IsEmpty())
+    if (!tools.empty())
       ctx.info("decompose: fuzzy " + std::to_string(rel) + " of the diagonal: " + std::to_string(r.solids.size()) +
                " regions, " + std::to_string(r.invalid) + " invalid, volume error " + std::to_string(err) + ", " +
                std::to_string(secs) + " s");
@@ -400,14 +402,19 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     gp_Pnt c;
     b.volume = volume_of(best.solids[i], &c);
     b.centroid = to_vec(c.XYZ());
-    classify_block(best.solids[i], corner, params.smooth_angle_deg * std::numbers::pi / 180, b);
+    classify_block(best.solids[i], corner, params.smooth_angle_deg * std::numbers::pi / 180, best.origin, b);
     triangulate_block(best.solids[i], b);
     out.blocks.push_back(std::move(b));
   }
   double kept_volume = 0;
   for (const auto& b : out.blocks) kept_volume += b.volume;
   out.volume_error = std::abs(kept_volume - solid_volume) / solid_volume;
+  if (!out.problem.empty())
+    for (const auto& b : out.blocks)
+      ctx.info("decompose: region " + std::to_string(b.id.value) + " volume " + std::to_string(b.volume) + " of " +
+               std::to_string(solid_volume));
   impl->solids = std::move(best.solids);
+  impl->origin = std::move(best.origin);
   out.shapes = BlockShapes(std::move(impl));
   return out;
 }

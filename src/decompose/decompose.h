@@ -71,8 +71,10 @@ struct DecomposeParams {
   /// diagonal, so the first tries are that loose; tight ones are slow where faces nearly meet.
   std::vector<double> fuzzy = {1e-4, 1e-3, 1e-5, 0};
   /// A split is accepted when its regions are valid and their volumes add up to the solid's
-  /// within this fraction.
-  double volume_tolerance = 5e-4;
+  /// within this fraction. Loose: OpenCASCADE's volumes of regions bounded by the cuts are
+  /// themselves off by a few 1e-3 (the disc's regions sum to 0.3 % less than the solid, while
+  /// their hex mesh, inscribed in them, has only 0.2 % less); the mesh volume is the real check.
+  double volume_tolerance = 1e-2;
   /// A vertex of a face's boundary is a corner where the boundary turns by more than this, degrees.
   double corner_angle_deg = 40;
   /// Faces of a region meeting at less than this between their normals are one logical face

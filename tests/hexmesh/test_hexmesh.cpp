@@ -40,6 +40,7 @@ std::vector<Case> meshed_cases() {
           {"builtin:long_prism:n=5", 0.68},
           {"builtin:short_prism:n=5", 0.68},
           {"builtin:half_disc", 0.68},
+          {"builtin:disc", 0.3},
           {test::model_path("hexme/s01o_cube.step"), 0.3},
           {test::model_path("hexme/s02o_prism.step"), 0.3},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3}};
@@ -57,7 +58,8 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   const auto& d = run.blocks;
   EXPECT_EQ(d.count(decompose::BlockKind::Other), 0);
   EXPECT_EQ(d.invalid_blocks, 0);
-  EXPECT_LT(d.volume_error, 5e-4) << "the blocks' volumes add up to the solid's";
+  EXPECT_LT(d.volume_error, decompose::DecomposeParams{}.volume_tolerance)
+      << "the blocks' volumes (as OpenCASCADE integrates them) add up to the solid's";
   const auto& q = run.quality;
   const auto& m = run.mesh->mesh;
   EXPECT_GT(m.hexes.size(), 0u);
@@ -96,12 +98,13 @@ TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
       {"builtin:block_hole", "hexmesh: region 0 is other"},
       {"builtin:flip_prism", "decompose: no fuzzy value"},
-      {"builtin:disc", "decompose: no fuzzy value"},
       {"builtin:plate_holes", "decompose: no fuzzy value"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
-    EXPECT_FALSE(run.mesh.has_value()) << input;
+    if (run.mesh) {  // a mesh kept to be looked at must be one the checks reject
+      EXPECT_GT(run.quality.inverted + run.quality.nonconformal_faces, 0) << input;
+    }
   }
 }
 
