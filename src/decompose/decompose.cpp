@@ -9,7 +9,6 @@
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
-#include <BRepLProp_SLProps.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_WireExplorer.hxx>
@@ -18,13 +17,11 @@
 #include <ElSLib.hxx>
 #include <GProp_GProps.hxx>
 #include <IFSelect_ReturnStatus.hxx>
-#include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Writer.hxx>
-#include <ShapeAnalysis_Surface.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -287,6 +284,7 @@ void triangulate_block(const TopoDS_Solid& solid, Block& block) {
 struct SplitResult {
   std::vector<TopoDS_Solid> solids;
   TopTools_DataMapOfShapeInteger origin;  ///< split images of the tools -> their keys
+  std::vector<char> invalid_ids;          ///< per solid: BRepCheck_Analyzer rejects it
   int internal = 0;
   double volume = 0;
   int invalid = 0;
@@ -315,7 +313,9 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
     for (TopExp_Explorer s(splitter.Shape(), TopAbs_SOLID); s.More(); s.Next()) {
       TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), out.internal);
       out.volume += volume_of(piece);
-      out.invalid += !BRepCheck_Analyzer(piece).IsValid();
+      const bool bad = !BRepCheck_Analyzer(piece).IsValid();
+      out.invalid += bad;
+      out.invalid_ids.push_back(bad);
       out.solids.push_back(piece);
     }
     out.ok = !out.solids.empty();
@@ -353,7 +353,7 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     ctx.report("decompose", 0);
     const double fuzzy = rel * boundary.diagonal;
     const auto t0 = std::chrono::steady_clock::now();
-    SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, 0, solid_volume, 0, true}
+    SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, {0}, 0, solid_volume, 0, true}
                                   : split(shape, tools, fuzzy);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!r.ok) {
@@ -373,17 +373,28 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     if (best.invalid == 0 && best_err < params.volume_tolerance) break;
   }
   if (!best.ok) throw StageError("decompose", "the splitter failed at every fuzzy value tried");
-  if (best.invalid > 0 || best_err > params.volume_tolerance)
-    out.problem = "no fuzzy value gave a usable split; the best left " + std::to_string(best.invalid) +
-                  " invalid regions and missed " + std::to_string(100 * best_err) +
-                  " % of the solid's volume (partition faces that overlap or leave gaps)";
   // Slivers (two cuts that nearly coincide) hold no hex: drop them; their neighbours' faces
   // towards them are parts of larger logical faces.
   const double sliver = params.sliver_volume * solid_volume;
-  const auto kept = std::remove_if(best.solids.begin(), best.solids.end(),
-                                   [&](const TopoDS_Solid& s) { return std::abs(volume_of(s)) < sliver; });
-  out.slivers = static_cast<int>(best.solids.end() - kept);
-  best.solids.erase(kept, best.solids.end());
+  std::vector<TopoDS_Solid> kept;
+  std::string which;  // the invalid regions, by their ids after the slivers are dropped
+  for (size_t i = 0; i < best.solids.size(); ++i) {
+    if (std::abs(volume_of(best.solids[i])) < sliver) {
+      ++out.slivers;
+      continue;
+    }
+    if (best.invalid_ids[i]) which += (which.empty() ? "region " : ", ") + std::to_string(kept.size());
+    kept.push_back(best.solids[i]);
+  }
+  best.solids = std::move(kept);
+  if (best.invalid > 0 || best_err > params.volume_tolerance)
+    out.problem = "no fuzzy value gave a usable split; the best left " + std::to_string(best.invalid) +
+                  " invalid regions" + (which.empty() ? "" : " (" + which + ")") + " and missed " +
+                  std::to_string(100 * best_err) +
+                  " % of the solid's volume (partition faces that overlap or leave gaps)" +
+                  (best.internal > 0 ? "; " + std::to_string(best.internal) +
+                                           " cut faces end inside a region (the partition surfaces do not close it)"
+                                     : std::string());
   out.internal_faces = best.internal;
   out.invalid_blocks = best.invalid;
   out.smooth_angle = params.smooth_angle_deg * std::numbers::pi / 180;

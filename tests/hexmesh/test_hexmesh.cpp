@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <gmsh.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -116,6 +117,22 @@ TEST(HexMeshPaperCases, HalfDiscIsFourMappedBlocks) {
   EXPECT_EQ(run.blocks.blocks.size(), 4u);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
   EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
+}
+
+// The disc's four negative singularities: the separatrices between neighbouring ones (each
+// traced once, captured by the point it heads for) close a central block, and one separatrix
+// from each runs to the rim: five blocks, none a lens between two copies of one separatrix.
+TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
+  const auto& run = pipeline_run("builtin:disc");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_EQ(run.network.fields.singularities.lines.size(), 4u);
+  EXPECT_EQ(run.blocks.blocks.size(), 5u);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 5);
+  // The central block is the small one.
+  std::vector<double> v;
+  for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
+  std::sort(v.begin(), v.end());
+  EXPECT_LT(v[0], 0.1 * v[1]);
 }
 
 // Cuts at concave edges: the L-bracket is three boxes, the plate with a boss ten (nine plate
