@@ -272,6 +272,7 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
                    {"other_reasons", why},
                    {"cut_faces", d.tool_faces},
                    {"cut_planes", d.cut_planes},
+                   {"hole_cuts", d.hole_cuts},
                    {"internal_faces", d.internal_faces},
                    {"slivers", d.slivers},
                    {"invalid", d.invalid_blocks},

@@ -6,6 +6,11 @@
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepBndLib.hxx>
+#include <Bnd_Box.hxx>
+#include <gp_Ax3.hxx>
+#include <optional>
+#include <tuple>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
@@ -325,6 +330,104 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
   return out;
 }
 
+/// Splits with each fuzzy value of `params` in turn until one is accepted; the best result
+/// and its volume error (the fuzzy value used in `fuzzy_used`).
+std::pair<SplitResult, double> split_until_accepted(const TopoDS_Shape& shape,
+                                                    const std::vector<std::pair<TopoDS_Face, int>>& tools,
+                                                    double solid_volume, double diagonal, const DecomposeParams& params,
+                                                    const Context& ctx, double& fuzzy_used) {
+  SplitResult best;
+  double best_err = 1e300;
+  for (double rel : params.fuzzy) {
+    ctx.report("decompose", 0);
+    const double fuzzy = rel * diagonal;
+    const auto t0 = std::chrono::steady_clock::now();
+    SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, {0}, 0, solid_volume, 0, true}
+                                  : split(shape, tools, fuzzy);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r.ok) {
+      ctx.info("decompose: the splitter failed with fuzzy value " + std::to_string(rel) + " of the diagonal");
+      continue;
+    }
+    const double err = std::abs(r.volume - solid_volume) / solid_volume;
+    if (!tools.empty())
+      ctx.info("decompose: fuzzy " + std::to_string(rel) + " of the diagonal: " + std::to_string(r.solids.size()) +
+               " regions, " + std::to_string(r.invalid) + " invalid, volume error " + std::to_string(err) + ", " +
+               std::to_string(secs) + " s");
+    if (!best.ok || r.invalid < best.invalid || (r.invalid == best.invalid && err < best_err)) {
+      best = std::move(r);
+      best_err = err;
+      fuzzy_used = fuzzy;
+    }
+    if (best.invalid == 0 && best_err < params.volume_tolerance) break;
+  }
+  return {std::move(best), best_err};
+}
+
+/// Half-plane cut faces for an O-grid around each through hole of a region that is not a
+/// block: for a planar face with an inner wire that a cylinder (axis along the face's normal)
+/// bounds, one face from the axis to each corner of the face's outer wire.
+std::vector<TopoDS_Face> hole_cuts(const std::vector<TopoDS_Solid>& regions, const TopTools_DataMapOfShapeInteger& origin,
+                                   double corner_angle) {
+  std::vector<TopoDS_Face> out;
+  std::vector<std::pair<gp_Ax1, gp_Dir>> made;  // (axis, direction to the corner) of each cut
+  for (const auto& region : regions) {
+    TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+    TopExp::MapShapesAndAncestors(region, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+    Bnd_Box box;
+    BRepBndLib::Add(region, box);
+    const double extent = std::sqrt(box.SquareExtent());
+    for (TopExp_Explorer fx(region, TopAbs_FACE); fx.More(); fx.Next()) {
+      const TopoDS_Face& cap = TopoDS::Face(fx.Current());
+      if (origin.IsBound(cap)) continue;  // only faces of the solid's own boundary
+      BRepAdaptor_Surface cs(cap);
+      if (cs.GetType() != GeomAbs_Plane) continue;
+      const gp_Dir n = cs.Plane().Axis().Direction();
+      const TopoDS_Wire outer = BRepTools::OuterWire(cap);
+      for (TopExp_Explorer w(cap, TopAbs_WIRE); w.More(); w.Next()) {
+        if (w.Current().IsSame(outer)) continue;
+        // The cylinder that the inner wire bounds.
+        std::optional<gp_Ax1> axis;
+        for (TopExp_Explorer e(w.Current(), TopAbs_EDGE); e.More() && !axis; e.Next()) {
+          const int k = edge_faces.FindIndex(e.Current());
+          if (k == 0) continue;
+          for (const auto& f : edge_faces(k)) {
+            BRepAdaptor_Surface s(TopoDS::Face(f));
+            if (s.GetType() == GeomAbs_Cylinder && s.Cylinder().Axis().Direction().IsParallel(n, 1e-3))
+              axis = s.Cylinder().Axis();
+          }
+        }
+        if (!axis) continue;
+        // Corners of the outer wire, and a half-plane from the axis to each.
+        std::vector<TopoDS_Edge> ordered;
+        for (BRepTools_WireExplorer we(outer, cap); we.More(); we.Next()) ordered.push_back(we.Current());
+        for (size_t i = 0; i < ordered.size(); ++i) {
+          const gp_Vec in = oriented_tangent(ordered[i], true), nx = oriented_tangent(ordered[(i + 1) % ordered.size()], false);
+          if (std::acos(std::clamp(in.Dot(nx), -1.0, 1.0)) <= corner_angle) continue;
+          const TopoDS_Vertex v = TopExp::LastVertex(ordered[i], true);
+          const gp_Pnt p = BRep_Tool::Pnt(v);
+          const gp_Vec d(axis->Direction());
+          gp_Vec r(axis->Location(), p);
+          r -= d * r.Dot(d);
+          const double len = r.Magnitude();
+          if (len <= 0) continue;
+          // The same half-plane from the other cap of the hole: once is enough.
+          const gp_Dir rd(r);
+          if (std::any_of(made.begin(), made.end(), [&](const std::pair<gp_Ax1, gp_Dir>& m) {
+                return m.first.IsCoaxial(*axis, 1e-6, 1e-6 * extent) && m.second.IsEqual(rd, 1e-6);
+              }))
+            continue;
+          made.emplace_back(*axis, rd);
+          const gp_Ax3 frame(axis->Location(), gp_Dir(d.Crossed(r)), gp_Dir(r));
+          BRepBuilderAPI_MakeFace mf(gp_Pln(frame), 0, len, -2 * extent, 2 * extent);
+          if (mf.IsDone()) out.push_back(mf.Face());
+        }
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Decomposition decompose_solid(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
@@ -347,30 +450,18 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   const double solid_volume = volume_of(shape);
   if (!(solid_volume > 0)) throw StageError("decompose", "the solid has no volume");
 
-  SplitResult best;
-  double best_err = 1e300;
-  for (double rel : params.fuzzy) {
-    ctx.report("decompose", 0);
-    const double fuzzy = rel * boundary.diagonal;
-    const auto t0 = std::chrono::steady_clock::now();
-    SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, {0}, 0, solid_volume, 0, true}
-                                  : split(shape, tools, fuzzy);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!r.ok) {
-      ctx.info("decompose: the splitter failed with fuzzy value " + std::to_string(rel) + " of the diagonal");
-      continue;
+  auto [best, best_err] = split_until_accepted(shape, tools, solid_volume, boundary.diagonal, params, ctx, out.fuzzy);
+  // Regions around a through hole that no partition surface cuts: an O-grid, by half-planes
+  // from the hole's axis to the corners of the faces the hole goes through.
+  if (params.cut_holes && best.ok) {
+    const auto cuts_o = hole_cuts(best.solids, best.origin, params.corner_angle_deg * std::numbers::pi / 180);
+    if (!cuts_o.empty()) {
+      for (const auto& f : cuts_o) tools.emplace_back(f, ++max_id);
+      out.hole_cuts = static_cast<int>(cuts_o.size());
+      ctx.info("decompose: " + std::to_string(cuts_o.size()) + " O-grid cuts around through holes");
+      std::tie(best, best_err) =
+          split_until_accepted(shape, tools, solid_volume, boundary.diagonal, params, ctx, out.fuzzy);
     }
-    const double err = std::abs(r.volume - solid_volume) / solid_volume;
-    if (!tools.empty())
-      ctx.info("decompose: fuzzy " + std::to_string(rel) + " of the diagonal: " + std::to_string(r.solids.size()) +
-               " regions, " + std::to_string(r.invalid) + " invalid, volume error " + std::to_string(err) + ", " +
-               std::to_string(secs) + " s");
-    if (!best.ok || r.invalid < best.invalid || (r.invalid == best.invalid && err < best_err)) {
-      best = std::move(r);
-      best_err = err;
-      out.fuzzy = fuzzy;
-    }
-    if (best.invalid == 0 && best_err < params.volume_tolerance) break;
   }
   if (!best.ok) throw StageError("decompose", "the splitter failed at every fuzzy value tried");
   // Slivers (two cuts that nearly coincide) hold no hex: drop them; their neighbours' faces

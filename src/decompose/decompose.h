@@ -85,6 +85,9 @@ struct DecomposeParams {
   double sliver_volume = 1e-6;
   /// Also cut with the planes of the planar faces that meet at the solid's concave edges.
   bool cut_concave = true;
+  /// Cut an O-grid around through holes that no partition surface reaches: half-planes from a
+  /// hole's axis to the corners of the planar faces it goes through.
+  bool cut_holes = true;
 };
 
 /// \brief The block decomposition of a solid.
@@ -93,6 +96,7 @@ struct Decomposition {
   BlockShapes shapes;
   int tool_faces = 0;       ///< partition faces given to the splitter
   int cut_planes = 0;       ///< planes added at concave edges
+  int hole_cuts = 0;        ///< O-grid half-planes added around through holes
   int slivers = 0;          ///< sliver regions dropped
   int internal_faces = 0;   ///< faces left inside a region (a cut that did not go through), removed
   double fuzzy = 0;         ///< fuzzy value used, model units

@@ -176,15 +176,15 @@ TEST(Cli, RunWritesBlocksMeshAndReportKeys) {
   EXPECT_NE(run("run builtin:l_bracket -q --msh-version 3 -o " + again.string()).code, 0);
 }
 
-// A model stage 7 cannot decompose yet (the block's through hole needs cuts the medial field
-// does not give): one line naming the stage and the region, exit 4, the earlier stages' files kept.
+// A model stage 7 cannot decompose yet (the flip prism's partition surfaces do not close its
+// cells): one line naming the stage and the region, exit 4, the earlier stages' files kept.
 TEST(Cli, RunThatCannotDecomposeSaysWhereAndKeepsEarlierStages) {
-  const fs::path out = fresh_dir("run_hole");
-  const Result r = run("run builtin:block_hole -o " + out.string());
+  const fs::path out = fresh_dir("run_flip");
+  const Result r = run("run builtin:flip_prism -o " + out.string());
   EXPECT_EQ(r.code, 4);
   const auto lines = error_lines(r.err);
   ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_NE(lines[0].find("hexmesh"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("decompose"), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("region 0"), std::string::npos) << lines[0];
   for (const char* f : {"medial_surfaces.vtu", "crosses.vtu", "network.vtu", "blocks.vtu", "report.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;

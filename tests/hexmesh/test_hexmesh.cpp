@@ -42,6 +42,7 @@ std::vector<Case> meshed_cases() {
           {"builtin:short_prism:n=5", 0.68},
           {"builtin:half_disc", 0.68},
           {"builtin:disc", 0.3},
+          {"builtin:block_hole", 0.3},
           {test::model_path("hexme/s01o_cube.step"), 0.3},
           {test::model_path("hexme/s02o_prism.step"), 0.3},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3}};
@@ -97,7 +98,6 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
 // move it to the list above.
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
-      {"builtin:block_hole", "hexmesh: region 0 is other"},
       {"builtin:flip_prism", "decompose: no fuzzy value"},
       {"builtin:plate_holes", "decompose: no fuzzy value"}};
   for (const auto& [input, why] : gaps) {
@@ -133,6 +133,22 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
   for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
   std::sort(v.begin(), v.end());
   EXPECT_LT(v[0], 0.1 * v[1]);
+}
+
+// The block with a through hole has no singularity, so no partition surface reaches the hole:
+// O-grid cuts from the hole's axis to the block's four vertical edges make four blocks.
+TEST(HexMeshHoleCuts, BlockWithHoleIsAnOGrid) {
+  const auto& run = pipeline_run("builtin:block_hole");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_EQ(run.blocks.hole_cuts, 4);
+  EXPECT_EQ(run.blocks.blocks.size(), 4u);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
+  // The four blocks are the two pairs of opposite quarters: equal volumes in pairs.
+  std::vector<double> v;
+  for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
+  std::sort(v.begin(), v.end());
+  EXPECT_NEAR(v[0], v[1], 1e-6 * v[1]);
+  EXPECT_NEAR(v[2], v[3], 1e-6 * v[3]);
 }
 
 // Cuts at concave edges: the L-bracket is three boxes, the plate with a boss ten (nine plate
