@@ -85,8 +85,9 @@ struct DecomposeParams {
   double sliver_volume = 1e-6;
   /// Also cut with the planes of the planar faces that meet at the solid's concave edges.
   bool cut_concave = true;
-  /// Cut an O-grid around through holes that no partition surface reaches: half-planes from a
-  /// hole's axis to the corners of the planar faces it goes through.
+  /// Cut an O-grid around through holes that no partition surface reaches: a ring of planes
+  /// parallel to the sides of a polygonal face the hole goes through, with half-planes from
+  /// the axis to the ring's corners; else half-planes from the axis to the face's corners.
   bool cut_holes = true;
 };
 

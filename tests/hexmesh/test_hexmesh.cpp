@@ -42,7 +42,7 @@ std::vector<Case> meshed_cases() {
           {"builtin:short_prism:n=5", 0.68},
           {"builtin:half_disc", 0.68},
           {"builtin:disc", 0.3},
-          {"builtin:block_hole", 0.3},
+          {"builtin:block_hole", 0.68},
           {test::model_path("hexme/s01o_cube.step"), 0.3},
           {test::model_path("hexme/s02o_prism.step"), 0.3},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3}};
@@ -136,19 +136,25 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
 }
 
 // The block with a through hole has no singularity, so no partition surface reaches the hole:
-// O-grid cuts from the hole's axis to the block's four vertical edges make four blocks.
-TEST(HexMeshHoleCuts, BlockWithHoleIsAnOGrid) {
+// a ring O-grid around it (a plane parallel to each side, half-planes from the axis to the
+// ring's corners) makes four ring blocks with 45° corners and eight boxes around them, and
+// meets the paper's bar for this part (0.69 / 0.94).
+TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
   const auto& run = pipeline_run("builtin:block_hole");
   ASSERT_TRUE(run.failure.empty()) << run.failure;
-  EXPECT_EQ(run.blocks.hole_cuts, 4);
-  EXPECT_EQ(run.blocks.blocks.size(), 4u);
-  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
-  // The four blocks are the two pairs of opposite quarters: equal volumes in pairs.
+  EXPECT_EQ(run.blocks.hole_cuts, 8);
+  EXPECT_EQ(run.blocks.blocks.size(), 12u);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 12);
+  // The hole is centred: the four ring blocks are congruent, and so are the four corner boxes.
   std::vector<double> v;
   for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
   std::sort(v.begin(), v.end());
-  EXPECT_NEAR(v[0], v[1], 1e-6 * v[1]);
-  EXPECT_NEAR(v[2], v[3], 1e-6 * v[3]);
+  int fours = 0;
+  for (size_t i = 0; i + 3 < v.size(); ++i)
+    if (std::abs(v[i + 3] - v[i]) < 1e-6 * v[i] && (i == 0 || std::abs(v[i - 1] - v[i]) > 1e-6 * v[i])) ++fours;
+  EXPECT_EQ(fours, 2) << "two sets of four equal blocks: the ring and the corners";
+  EXPECT_GE(run.quality.min_scaled_jacobian, 0.68);
+  EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
 }
 
 // Cuts at concave edges: the L-bracket is three boxes, the plate with a boss ten (nine plate
