@@ -35,6 +35,7 @@ struct MeshQuality {
   int inverted = 0;               ///< hexes with scaled Jacobian ≤ 0
   double volume = 0;              ///< Σ hex volumes, model units³
   int boundary_quads = 0;         ///< quads used by one hex that lie on the boundary
+  double boundary_area = 0;       ///< their area (each quad as two triangles), model units²
   int nonconformal_faces = 0;     ///< quads used by more than two hexes, or by one hex off the boundary
   double max_boundary_distance = 0;  ///< largest distance of a boundary-quad node to the solid's boundary
 };

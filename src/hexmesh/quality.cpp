@@ -60,7 +60,7 @@ MeshQuality assess_quality(const HexMesh& mesh, const std::function<double(const
   if (mesh.hexes.empty()) return q;
   q.min_scaled_jacobian = 1e300;
   double sum = 0;
-  std::map<std::array<int, 4>, int> uses;
+  std::map<std::array<int, 4>, std::pair<int, std::array<int, 4>>> uses;  // sorted nodes -> (uses, cyclic nodes)
   for (const auto& h : mesh.hexes) {
     std::array<Vec3, 8> x;
     for (int i = 0; i < 8; ++i) x[i] = mesh.nodes[h[i]];
@@ -70,14 +70,17 @@ MeshQuality assess_quality(const HexMesh& mesh, const std::function<double(const
     q.inverted += sj <= 0;
     q.volume += hex_volume(x);
     for (const auto& f : kFaces) {
-      std::array<int, 4> key = {h[f[0]], h[f[1]], h[f[2]], h[f[3]]};
+      const std::array<int, 4> cyclic = {h[f[0]], h[f[1]], h[f[2]], h[f[3]]};
+      std::array<int, 4> key = cyclic;
       std::sort(key.begin(), key.end());
-      ++uses[key];
+      auto& u = uses[key];
+      if (u.first++ == 0) u.second = cyclic;
     }
   }
   q.avg_scaled_jacobian = sum / static_cast<double>(mesh.hexes.size());
   std::vector<char> on_boundary(mesh.nodes.size(), 0);
-  for (const auto& [key, n] : uses) {
+  for (const auto& [key, use] : uses) {
+    const int n = use.first;
     if (n == 2) continue;
     if (n > 2) {
       ++q.nonconformal_faces;
@@ -91,6 +94,11 @@ MeshQuality assess_quality(const HexMesh& mesh, const std::function<double(const
     }
     ++q.boundary_quads;
     for (int i : key) on_boundary[i] = 1;
+    // Its area as the two triangles on either side of the diagonal 0–2.
+    const auto& c4 = use.second;
+    const Vec3 d02 = mesh.nodes[c4[2]] - mesh.nodes[c4[0]];
+    q.boundary_area += 0.5 * (d02.cross(mesh.nodes[c4[1]] - mesh.nodes[c4[0]]).norm() +
+                              d02.cross(mesh.nodes[c4[3]] - mesh.nodes[c4[0]]).norm());
   }
   for (size_t i = 0; i < mesh.nodes.size(); ++i)
     if (on_boundary[i]) q.max_boundary_distance = std::max(q.max_boundary_distance, distance_to_boundary(mesh.nodes[i]));

@@ -80,7 +80,7 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   }
   for (size_t i = 0; i < per_block.size(); ++i) EXPECT_GT(per_block[i], 0) << "block " << i;
   // The boundary quads cover the solid's boundary area (to the faceting of curved faces).
-  EXPECT_GT(q.boundary_quads, 0);
+  EXPECT_NEAR(q.boundary_area, b.area, 0.01 * b.area);
 }
 
 INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()),

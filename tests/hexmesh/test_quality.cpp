@@ -82,6 +82,7 @@ TEST(MeshQuality, SharedFaceIsConformalAShiftedOneIsNot) {
   auto q = hexmesh::assess_quality(m, dist, 1e-6);
   EXPECT_EQ(q.nonconformal_faces, 0);
   EXPECT_EQ(q.boundary_quads, 10);
+  EXPECT_NEAR(q.boundary_area, 10.0, 1e-12);
   EXPECT_NEAR(q.volume, 2.0, 1e-12);
   EXPECT_NEAR(q.min_scaled_jacobian, 1.0, 1e-12);
   EXPECT_EQ(q.inverted, 0);
