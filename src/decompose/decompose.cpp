@@ -375,7 +375,6 @@ bool ring_cuts(const std::vector<TopoDS_Edge>& sides, const TopoDS_Face& cap, co
   if (sides.size() < 3) return false;
   const gp_Vec d(axis.Direction());
   const gp_Pnt o = axis.Location();
-  double hole_r = 0;
   // In-plane offset of each side from the axis: unit normal towards the side, distance.
   std::vector<std::pair<gp_Vec, double>> lines;
   for (const auto& e : sides) {
@@ -394,7 +393,7 @@ bool ring_cuts(const std::vector<TopoDS_Edge>& sides, const TopoDS_Face& cap, co
     lines.emplace_back(unit, h);
   }
   // The hole's radius: the smallest distance from the axis to the cap's inner-wire vertices.
-  hole_r = 1e300;
+  double hole_r = 1e300;
   const TopoDS_Wire outer = BRepTools::OuterWire(cap);
   for (TopExp_Explorer w(cap, TopAbs_WIRE); w.More(); w.Next()) {
     if (w.Current().IsSame(outer)) continue;

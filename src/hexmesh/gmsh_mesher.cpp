@@ -16,6 +16,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <cstdlib>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -64,8 +65,15 @@ std::vector<int> boundary_tags(int dim, int tag) {
   return tags;
 }
 
-/// Reads a file Gmsh wrote into a string and removes it.
-std::string slurp_and_remove(const std::filesystem::path& path) {
+/// The current Gmsh model's mesh as a .msh file of `version`, through a temporary file.
+std::string current_msh(double version) {
+  gmsh::option::setNumber("Mesh.MshFileVersion", version);
+  std::string name = (std::filesystem::temp_directory_path() / "medialhex-XXXXXX.msh").string();
+  const int fd = ::mkstemps(name.data(), 4);  // a fresh file; Gmsh picks the format by ".msh"
+  if (fd < 0) throw StageError("hexmesh", "cannot create a temporary file for the .msh");
+  ::close(fd);
+  const std::filesystem::path path(name);
+  gmsh::write(path.string());
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -193,11 +201,7 @@ BlockMesh mesh_in_session(const decompose::Decomposition& blocks, double h, cons
   }
   if (out.mesh.hexes.empty()) throw StageError("hexmesh", "Gmsh made no hexahedra");
 
-  gmsh::option::setNumber("Mesh.MshFileVersion", params.msh_version);
-  const auto tmp = std::filesystem::temp_directory_path() /
-                   ("medialhex-" + std::to_string(::getpid()) + "-" + std::to_string(out.mesh.hexes.size()) + ".msh");
-  gmsh::write(tmp.string());
-  out.msh = slurp_and_remove(tmp);
+  out.msh = current_msh(params.msh_version);
   return out;
 }
 
@@ -228,11 +232,7 @@ std::string write_msh(const HexMesh& mesh, double version) {
       const int group = gmsh::model::addPhysicalGroup(3, {entity}, block + 1);
       gmsh::model::setPhysicalName(3, group, "block_" + std::to_string(block));
     }
-    gmsh::option::setNumber("Mesh.MshFileVersion", version);
-    const auto tmp = std::filesystem::temp_directory_path() /
-                     ("medialhex-" + std::to_string(::getpid()) + "-" + std::to_string(mesh.hexes.size()) + ".msh");
-    gmsh::write(tmp.string());
-    return slurp_and_remove(tmp);
+    return current_msh(version);
   } catch (...) {
     throw StageError("hexmesh", "writing the .msh file: " + last_gmsh_error());
   }
