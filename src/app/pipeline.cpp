@@ -1,5 +1,6 @@
 #include "app/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -208,6 +209,7 @@ NetworkRun run_network(const std::string& input, const NetworkOptions& options, 
                   {"dangling_reasons", open},
                   {"roots", roots},
                   {"dangling", net.dangling},
+                  {"crossings", net.crossings.size()},
                   {"fallback_seeds", net.fallback_seeds},
                   {"ends", ends}};
 
@@ -280,6 +282,15 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
                    {"fuzzy", d.fuzzy}};
 
     if (!d.problem.empty()) throw StageError("decompose", d.problem);
+    // Regions that are neither mappable nor swept are the decomposition's failure, not the
+    // mesher's: it names the first and how many there are.
+    if (const int other = d.count(decompose::BlockKind::Other); other > 0) {
+      const auto& b = *std::find_if(d.blocks.begin(), d.blocks.end(),
+                                    [](const decompose::Block& x) { return x.kind == decompose::BlockKind::Other; });
+      throw StageError("decompose", "region " + std::to_string(b.id.value) + " is not a block (" + b.why + "); " +
+                                        std::to_string(other) + " of " + std::to_string(d.blocks.size()) +
+                                        " regions are neither mappable nor swept");
+    }
     Stopwatch t_mesh;
     run.mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
     r["time"]["hexmesh_s"] = t_mesh.seconds();

@@ -4,7 +4,11 @@
 
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
+#include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
+#include <GCPnts_AbscissaPoint.hxx>
+#include <GProp_GProps.hxx>
+#include <Poly_Triangulation.hxx>
 #include <BRep_Tool.hxx>
 #include <ShapeAnalysis_Surface.hxx>
 #include <TopExp.hxx>
@@ -26,6 +30,32 @@ gp_Pnt edge_middle(const TopoDS_Edge& e) {
   return c.Value(0.5 * (c.FirstParameter() + c.LastParameter()));
 }
 
+double edge_length(const TopoDS_Edge& e) {
+  if (BRep_Tool::Degenerated(e)) return 0;
+  BRepAdaptor_Curve c(e);
+  return GCPnts_AbscissaPoint::Length(c);
+}
+
+/// The area of the face's triangulation if it has one (robust to pcurves that a loose fuzzy
+/// split left approximate), else OpenCASCADE's integration.
+double face_area(const TopoDS_Face& face) {
+  TopLoc_Location loc;
+  const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+  if (tri.IsNull()) {
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(face, props);
+    return props.Mass();
+  }
+  double area = 0;
+  for (int i = 1; i <= tri->NbTriangles(); ++i) {
+    int a, b, c;
+    tri->Triangle(i).Get(a, b, c);
+    const gp_Pnt pa = tri->Node(a), pb = tri->Node(b), pc = tri->Node(c);
+    area += 0.5 * gp_Vec(pa, pb).Crossed(gp_Vec(pa, pc)).Magnitude();
+  }
+  return area;
+}
+
 int find(std::vector<int>& parent, int i) { return parent[i] == i ? i : parent[i] = find(parent, parent[i]); }
 
 }  // namespace
@@ -41,7 +71,7 @@ gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p) {
   return n;
 }
 
-CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle,
+CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle, double sliver_width,
                            const TopTools_DataMapOfShapeInteger& origin) {
   CubeTopology out;
   TopTools_IndexedMapOfShape faces, vertices;
@@ -71,15 +101,42 @@ CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle,
     edge_pair[e] = {a, b};
     const int ka = origin.IsBound(oriented[a]) ? origin.Find(oriented[a]) : -1;
     const int kb = origin.IsBound(oriented[b]) ? origin.Find(oriented[b]) : -1;
-    if (ka != kb) continue;
-    bool same = ka >= 0;
+    // Pieces of one cut are one face. Faces of the solid's boundary, or of different cuts
+    // (two streamlines that joined end to end, a cut plane going on from a boundary face),
+    // are one face where they go on smoothly: within the smooth angle for boundary faces,
+    // half of it across cuts (cuts meeting at a crossing of the network are at right angles).
+    bool same = ka >= 0 && ka == kb;
     if (!same) {
       const gp_Pnt p = edge_middle(edge);
       const gp_Vec na = outward_normal(oriented[a], p), nb = outward_normal(oriented[b], p);
-      same = na.Magnitude() > 0 && nb.Magnitude() > 0 && na.Angle(nb) < smooth_angle;
+      const double limit = ka < 0 && kb < 0 ? smooth_angle : 0.5 * smooth_angle;
+      same = na.Magnitude() > 0 && nb.Magnitude() > 0 && na.Angle(nb) < limit;
     }
     if (same) parent[find(parent, a)] = find(parent, b);
   }
+  // Slivers: faces narrower than `sliver_width` (where cuts meet a little apart, within the
+  // splitter's fuzzy value) belong to the neighbour across their long side that they go on
+  // most smoothly from.
+  if (sliver_width > 0)
+    for (int i = 0; i < nf; ++i) {
+      double longest = 0;
+      for (TopExp_Explorer x(oriented[i], TopAbs_EDGE); x.More(); x.Next())
+        longest = std::max(longest, edge_length(TopoDS::Edge(x.Current())));
+      if (!(longest > 0) || face_area(oriented[i]) >= sliver_width * longest) continue;
+      int best = -1;
+      double best_angle = 1e300;
+      for (TopExp_Explorer x(oriented[i], TopAbs_EDGE); x.More(); x.Next()) {
+        const TopoDS_Edge& edge = TopoDS::Edge(x.Current());
+        const int e = edge_faces.FindIndex(edge);
+        if (e <= 0 || edge_pair[e].first < 0 || edge_length(edge) < 0.5 * longest) continue;
+        const int j = edge_pair[e].first == i ? edge_pair[e].second : edge_pair[e].first;
+        const gp_Pnt p = edge_middle(edge);
+        const gp_Vec ni = outward_normal(oriented[i], p), nj = outward_normal(oriented[j], p);
+        const double angle = ni.Magnitude() > 0 && nj.Magnitude() > 0 ? ni.Angle(nj) : 1e300;
+        if (angle < best_angle) best_angle = angle, best = j;
+      }
+      if (best >= 0) parent[find(parent, i)] = find(parent, best);
+    }
   std::map<int, int> patch_of_root;
   std::vector<int> patch(nf);
   for (int i = 0; i < nf; ++i)
@@ -177,9 +234,18 @@ CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle,
     cube[6] = cube[2] < 0 || cube[5] < 0 ? -1 : common(cube[2], cube[5], cube[1]);
   };
   order(n0[0], n0[1], n0[2]);
-  auto pos = [&](int k) { return BRep_Tool::Pnt(TopoDS::Vertex(vertices(cube[k] + 1))); };
+  // Right-handed at corner 0, from the directions its three chains leave it in (not the chords
+  // to the neighbour corners: those of a block that bends by 180° are parallel).
+  auto leaving = [&](int to) {
+    const Chain& chain = chains.at({cube[0], to});
+    const gp_Pnt a = BRep_Tool::Pnt(chain.a);
+    BRepAdaptor_Curve c(chain.edges.front());
+    const double t0 = c.FirstParameter(), t1 = c.LastParameter();
+    const bool from_first = c.Value(t0).SquareDistance(a) <= c.Value(t1).SquareDistance(a);
+    return gp_Vec(a, c.Value(from_first ? t0 + 0.1 * (t1 - t0) : t1 - 0.1 * (t1 - t0)));
+  };
   if (std::count(cube.begin(), cube.end(), -1) == 0) {
-    const gp_Vec a(pos(0), pos(1)), b(pos(0), pos(3)), c(pos(0), pos(4));
+    const gp_Vec a = leaving(cube[1]), b = leaving(cube[3]), c = leaving(cube[4]);
     if (a.Dot(b.Crossed(c)) < 0) order(n0[1], n0[0], n0[2]);
   }
   std::set<int> distinct(cube.begin(), cube.end());

@@ -51,8 +51,11 @@ gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p);
 /// \brief The logical cube of `solid`. `origin` tells where each face came from: faces cut from
 /// one partition surface (the same key ≥ 0) are one logical face where they meet; faces of the
 /// solid's own boundary (key −1, or not in the map) are one logical face where they meet at
-/// less than `smooth_angle` (radians) between their normals; faces of different origins never.
-CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle,
+/// less than `smooth_angle` (radians) between their normals; faces of different origins (two
+/// cuts, or a cut and the boundary) where they meet at less than half of it. A face narrower
+/// than `sliver_width` (area / longest edge) joins the neighbour across its long side that it
+/// meets most smoothly (0: none is a sliver).
+CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle, double sliver_width,
                            const TopTools_DataMapOfShapeInteger& origin);
 
 }  // namespace mhx::decompose

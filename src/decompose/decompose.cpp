@@ -101,18 +101,27 @@ gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end) {
   return len > 0 ? d / len : d;
 }
 
+/// Whether the edge bounds its face (not an internal edge left by a cut ending in the face).
+bool bounds(const TopoDS_Shape& edge) {
+  return edge.Orientation() == TopAbs_FORWARD || edge.Orientation() == TopAbs_REVERSED;
+}
+
 /// Corners, curves and holes of one face.
 BlockFace classify_face(const TopoDS_Face& face, double corner_angle) {
   BlockFace out;
   TopTools_IndexedMapOfShape edges;
-  TopExp::MapShapes(face, TopAbs_EDGE, edges);
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next())
+    if (bounds(e.Current())) edges.Add(e.Current());
   out.curves = edges.Extent();
   const TopoDS_Wire outer = BRepTools::OuterWire(face);
-  for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next())
-    if (!w.Current().IsSame(outer)) ++out.holes;
+  for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next()) {
+    bool boundary = false;
+    for (TopExp_Explorer e(w.Current(), TopAbs_EDGE); e.More() && !boundary; e.Next()) boundary = bounds(e.Current());
+    if (boundary && !w.Current().IsSame(outer)) ++out.holes;
+  }
   std::vector<TopoDS_Edge> ordered;
   for (BRepTools_WireExplorer we(outer, face); we.More(); we.Next())
-    if (!BRep_Tool::Degenerated(we.Current())) ordered.push_back(we.Current());
+    if (!BRep_Tool::Degenerated(we.Current()) && bounds(we.Current())) ordered.push_back(we.Current());
   const size_t n = ordered.size();
   for (size_t i = 0; i < n; ++i) {
     const gp_Vec in = oriented_tangent(ordered[i], true);
@@ -203,27 +212,60 @@ TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, int& dropped) {
   for (TopExp_Explorer sh(solid, TopAbs_SHELL); sh.More(); sh.Next()) {
     TopoDS_Shell shell;
     builder.MakeShell(shell);
+    int kept = 0;
     for (TopExp_Explorer f(sh.Current(), TopAbs_FACE); f.More(); f.Next()) {
       if (f.Current().Orientation() == TopAbs_INTERNAL) {
         ++dropped;
         continue;
       }
       builder.Add(shell, f.Current());
+      ++kept;
     }
+    if (kept == 0) continue;  // a shell of internal faces only (a cut ending inside the region)
+    shell.Closed(BRep_Tool::IsClosed(shell));
     builder.Add(out, shell);
   }
   return out;
 }
 
-double volume_of(const TopoDS_Shape& s, gp_Pnt* centre = nullptr) {
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(s, props, 1e-7);  // adaptive integration
-  if (centre) *centre = props.CentreOfMass();
-  return props.Mass();
+/// Triangulation tolerance of the regions (for their volumes and the blocks' VTK output),
+/// relative to the diagonal.
+constexpr double kDeflection = 2e-3;
+
+/// The volume enclosed by the shape's triangulation (made at `deflection` if it has none that
+/// fine), by the divergence theorem; its centroid in `centre`. Not OpenCASCADE's integration
+/// over the faces: that runs over the faces' parameter domains, bounded by their pcurves, and
+/// the pcurves of faces cut at a loose fuzzy value are off by about that value (the plate
+/// with holes' regions then sum to 1.7 % less than the solid, while their triangulations, and
+/// the same regions read back from STEP, which re-projects the pcurves, sum to it).
+double volume_of(const TopoDS_Shape& s, double deflection, Vec3* centre = nullptr) {
+  if (!(deflection > 0)) throw StageError("decompose", "no triangulation tolerance");
+  BRepMesh_IncrementalMesh(s, deflection, false, 0.5, false);
+  double volume = 0;
+  Vec3 moment = Vec3::Zero();
+  for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(f.Current());
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull()) continue;
+    const bool flip = face.Orientation() == TopAbs_REVERSED;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int a, b, c;
+      tri->Triangle(i).Get(a, b, c);
+      if (flip) std::swap(b, c);
+      const Vec3 pa = to_vec(tri->Node(a).Transformed(loc).XYZ()), pb = to_vec(tri->Node(b).Transformed(loc).XYZ()),
+                 pc = to_vec(tri->Node(c).Transformed(loc).XYZ());
+      const double v = pa.dot(pb.cross(pc)) / 6;  // the tetrahedron with the origin
+      volume += v;
+      moment += v * (pa + pb + pc) / 4;
+    }
+  }
+  if (centre) *centre = volume != 0 ? Vec3(moment / volume) : Vec3(moment);
+  return volume;
 }
 
 /// Mappable, swept or other, from the faces and their adjacency in the block.
-void classify_block(const TopoDS_Solid& solid, double corner_angle, double smooth_angle,
+void classify_block(const TopoDS_Solid& solid, double corner_angle, double smooth_angle, double sliver_width,
                     const TopTools_DataMapOfShapeInteger& origin, Block& block) {
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(solid, TopAbs_FACE, faces);
@@ -242,7 +284,7 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, double smoot
       return;
     }
   auto four = [&](int i) { return block.faces[i].corners == 4; };
-  const CubeTopology cube = cube_topology(solid, smooth_angle, origin);
+  const CubeTopology cube = cube_topology(solid, smooth_angle, sliver_width, origin);
   block.logical_faces = cube.logical_faces;
   if (cube.ok) {
     block.kind = BlockKind::Mappable;
@@ -297,7 +339,7 @@ struct SplitResult {
 };
 
 SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_Face, int>>& tool_faces,
-                  double fuzzy) {
+                  double fuzzy, double deflection) {
   SplitResult out;
   try {
     TopTools_ListOfShape args, tools;
@@ -317,7 +359,7 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
     }
     for (TopExp_Explorer s(splitter.Shape(), TopAbs_SOLID); s.More(); s.Next()) {
       TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), out.internal);
-      out.volume += volume_of(piece);
+      out.volume += volume_of(piece, deflection);
       const bool bad = !BRepCheck_Analyzer(piece).IsValid();
       out.invalid += bad;
       out.invalid_ids.push_back(bad);
@@ -343,7 +385,7 @@ std::pair<SplitResult, double> split_until_accepted(const TopoDS_Shape& shape,
     const double fuzzy = rel * diagonal;
     const auto t0 = std::chrono::steady_clock::now();
     SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, {0}, 0, solid_volume, 0, true}
-                                  : split(shape, tools, fuzzy);
+                                  : split(shape, tools, fuzzy, kDeflection * diagonal);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!r.ok) {
       ctx.info("decompose: the splitter failed with fuzzy value " + std::to_string(rel) + " of the diagonal");
@@ -488,28 +530,41 @@ std::vector<TopoDS_Face> hole_cuts(const std::vector<TopoDS_Solid>& regions, con
         std::vector<TopoDS_Edge> ordered;
         for (BRepTools_WireExplorer we(outer, cap); we.More(); we.Next()) ordered.push_back(we.Current());
         if (ring_cuts(ordered, cap, *axis, extent, made, made_planes, out)) continue;
-        // Corners of the outer wire, and a half-plane from the axis to each.
-        for (size_t i = 0; i < ordered.size(); ++i) {
-          const gp_Vec in = oriented_tangent(ordered[i], true), nx = oriented_tangent(ordered[(i + 1) % ordered.size()], false);
-          if (std::acos(std::clamp(in.Dot(nx), -1.0, 1.0)) <= corner_angle) continue;
-          const TopoDS_Vertex v = TopExp::LastVertex(ordered[i], true);
-          const gp_Pnt p = BRep_Tool::Pnt(v);
-          const gp_Vec d(axis->Direction());
+        // A half-plane from the axis towards p, to p or `beyond` past it (none if the same one
+        // was made from the other cap of the hole).
+        const gp_Vec d(axis->Direction());
+        auto half_plane = [&](const gp_Pnt& p, double beyond) {
           gp_Vec r(axis->Location(), p);
           r -= d * r.Dot(d);
           const double len = r.Magnitude();
-          if (len <= 0) continue;
-          // The same half-plane from the other cap of the hole: once is enough.
+          if (len <= 1e-9 * extent) return;
           const gp_Dir rd(r);
           if (std::any_of(made.begin(), made.end(), [&](const std::pair<gp_Ax1, gp_Dir>& m) {
                 return m.first.IsCoaxial(*axis, 1e-6, 1e-6 * extent) && m.second.IsEqual(rd, 1e-6);
               }))
-            continue;
+            return;
           made.emplace_back(*axis, rd);
-          const gp_Ax3 frame(axis->Location(), gp_Dir(d.Crossed(r)), gp_Dir(r));
-          BRepBuilderAPI_MakeFace mf(gp_Pln(frame), 0, len, -2 * extent, 2 * extent);
+          const gp_Ax3 frame(axis->Location(), gp_Dir(d.Crossed(r)), rd);
+          BRepBuilderAPI_MakeFace mf(gp_Pln(frame), 0, len + beyond, -2 * extent, 2 * extent);
           if (mf.IsDone()) out.push_back(mf.Face());
+        };
+        // Corners of the outer wire, and a half-plane from the axis to each.
+        int corners = 0;
+        for (size_t i = 0; i < ordered.size(); ++i) {
+          const gp_Vec in = oriented_tangent(ordered[i], true), nx = oriented_tangent(ordered[(i + 1) % ordered.size()], false);
+          if (std::acos(std::clamp(in.Dot(nx), -1.0, 1.0)) <= corner_angle) continue;
+          ++corners;
+          half_plane(BRep_Tool::Pnt(TopExp::LastVertex(ordered[i], true)), 0);
         }
+        if (corners > 0 || ordered.empty()) continue;
+        // A smooth outer wire (a round plate): four half-planes at right angles, the first
+        // towards the outer wire's start.
+        BRepAdaptor_Curve c0(ordered.front());
+        gp_Vec r0(axis->Location(), c0.Value(c0.FirstParameter()));
+        r0 -= d * r0.Dot(d);
+        if (r0.Magnitude() <= 1e-9 * extent) continue;
+        for (int k = 0; k < 4; ++k)
+          half_plane(axis->Location().Translated(r0.Rotated(*axis, k * std::numbers::pi / 2)), extent);
       }
     }
   }
@@ -535,7 +590,7 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     for (const auto& f : planes) tools.emplace_back(f, ++max_id);
     out.cut_planes = static_cast<int>(planes.size());
   }
-  const double solid_volume = volume_of(shape);
+  const double solid_volume = volume_of(shape, kDeflection * boundary.diagonal);
   if (!(solid_volume > 0)) throw StageError("decompose", "the solid has no volume");
 
   auto [best, best_err] = split_until_accepted(shape, tools, solid_volume, boundary.diagonal, params, ctx, out.fuzzy);
@@ -558,7 +613,7 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   std::vector<TopoDS_Solid> kept;
   std::string which;  // the invalid regions, by their ids after the slivers are dropped
   for (size_t i = 0; i < best.solids.size(); ++i) {
-    if (std::abs(volume_of(best.solids[i])) < sliver) {
+    if (std::abs(volume_of(best.solids[i], kDeflection * boundary.diagonal)) < sliver) {
       ++out.slivers;
       continue;
     }
@@ -577,6 +632,7 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   out.internal_faces = best.internal;
   out.invalid_blocks = best.invalid;
   out.smooth_angle = params.smooth_angle_deg * std::numbers::pi / 180;
+  out.sliver_width = params.sliver_width * boundary.diagonal;
   out.volume_error = best_err;
 
   auto impl = std::make_shared<BlockShapesImpl>();
@@ -584,15 +640,13 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
   for (const auto& s : best.solids) builder.Add(compound, s);
-  BRepMesh_IncrementalMesh(compound, 2e-3 * boundary.diagonal, false, 0.5, false);
+  BRepMesh_IncrementalMesh(compound, kDeflection * boundary.diagonal, false, 0.5, false);
   const double corner = params.corner_angle_deg * std::numbers::pi / 180;
   for (size_t i = 0; i < best.solids.size(); ++i) {
     Block b;
     b.id = BlockId(static_cast<int>(i));
-    gp_Pnt c;
-    b.volume = volume_of(best.solids[i], &c);
-    b.centroid = to_vec(c.XYZ());
-    classify_block(best.solids[i], corner, params.smooth_angle_deg * std::numbers::pi / 180, best.origin, b);
+    b.volume = volume_of(best.solids[i], kDeflection * boundary.diagonal, &b.centroid);
+    classify_block(best.solids[i], corner, out.smooth_angle, out.sliver_width, best.origin, b);
     triangulate_block(best.solids[i], b);
     out.blocks.push_back(std::move(b));
   }

@@ -80,6 +80,10 @@ struct DecomposeParams {
   /// Faces of a region meeting at less than this between their normals are one logical face
   /// of its block (a partition surface is a patchwork of strips), degrees.
   double smooth_angle_deg = 30;
+  /// Faces of a region narrower than this fraction of the diagonal (area / longest edge) are
+  /// slivers where cuts meet a little apart: part of the neighbouring logical face. The
+  /// partition faces follow their strips to about 1e-3 of the diagonal.
+  double sliver_width = 1e-3;
   /// Regions smaller than this fraction of the solid's volume are slivers between cuts that
   /// nearly coincide: dropped.
   double sliver_volume = 1e-6;
@@ -106,6 +110,7 @@ struct Decomposition {
   /// Why the split is not usable (empty when it is): the regions are kept to be looked at.
   std::string problem;
   double smooth_angle = 0;  ///< radians: faces meeting at less are one logical face (as classified)
+  double sliver_width = 0;  ///< faces narrower than this are part of a neighbour (as classified)
   int count(BlockKind kind) const;
 };
 

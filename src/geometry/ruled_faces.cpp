@@ -8,6 +8,7 @@
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <gp_Pln.hxx>
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <map>
 #include <tuple>
 #include <BRepCheck_Analyzer.hxx>
@@ -176,6 +177,29 @@ std::tuple<Eigen::Vector3d, Eigen::Vector3d, double> fit_plane(const std::vector
   return {c, n, dev};
 }
 
+/// The plane through the line pq nearest to points (centre p, unit normal) and their largest
+/// distance to it; the least-squares plane where p and q coincide.
+std::tuple<Eigen::Vector3d, Eigen::Vector3d, double> fit_plane_through(const Eigen::Vector3d& p,
+                                                                       const Eigen::Vector3d& q,
+                                                                       const std::vector<Eigen::Vector3d>& pts) {
+  const Eigen::Vector3d pq = q - p;
+  double spread = 0;
+  for (const auto& x : pts) spread = std::max(spread, (x - p).norm());
+  if (!(pq.norm() > 1e-9 * spread)) return fit_plane(pts);
+  const Eigen::Vector3d d = pq.normalized();
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (const auto& x : pts) {
+    const Eigen::Vector3d r = (x - p) - (x - p).dot(d) * d;
+    m += r * r.transpose();
+  }
+  m += (1 + m.trace()) * d * d.transpose();  // d itself is never the normal
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  const Eigen::Vector3d n = eig.eigenvectors().col(0).normalized();
+  double dev = 0;
+  for (const auto& x : pts) dev = std::max(dev, std::abs((x - p).dot(n)));
+  return {p, n, dev};
+}
+
 /// A planar face bounded by the polygon a[0..n], b[n..0] (repeated points skipped); null if none.
 TopoDS_Face planar_strip(const RuledStrip& s, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double tol) {
   std::vector<Eigen::Vector3d> ring;
@@ -205,6 +229,10 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
   int skip = 0;
   // Planar groups first: every strip of a coplanar id becomes a polygon on the one plane.
   std::vector<char> done(strips.size(), 0);
+  // Where the projection onto its plane took each point of a planar face, and whether that
+  // is one place (the planar faces sharing it agree).
+  auto key = [](const Eigen::Vector3d& x) { return std::array<double, 3>{x.x(), x.y(), x.z()}; };
+  std::map<std::array<double, 3>, std::pair<Eigen::Vector3d, bool>> moved;
   if (planar_tol > 0) {
     std::map<int, std::vector<size_t>> by_id;
     for (size_t i = 0; i < strips.size(); ++i) by_id[strips[i].id].push_back(i);
@@ -213,7 +241,19 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
       for (size_t i : members) pts.insert(pts.end(), strips[i].a.begin(), strips[i].a.end()),
                                 pts.insert(pts.end(), strips[i].b.begin(), strips[i].b.end());
       if (pts.size() < 3) continue;
-      const auto [c, n, dev] = fit_plane(pts);
+      // The plane keeps the two ends of the medial line farthest apart where they are if it
+      // can: other partition surfaces end there (at a singular point, on another line), and
+      // projecting them would open a gap of up to the tolerance.
+      Eigen::Vector3d e0 = strips[members.front()].a.front(), e1 = e0;
+      double far = -1;
+      std::vector<Eigen::Vector3d> ends;
+      for (size_t i : members)
+        if (!strips[i].a.empty()) ends.push_back(strips[i].a.front()), ends.push_back(strips[i].a.back());
+      for (size_t i = 0; i < ends.size(); ++i)
+        for (size_t j = i + 1; j < ends.size(); ++j)
+          if ((ends[i] - ends[j]).squaredNorm() > far) far = (ends[i] - ends[j]).squaredNorm(), e0 = ends[i], e1 = ends[j];
+      auto [c, n, dev] = fit_plane_through(e0, e1, pts);
+      if (dev > planar_tol) std::tie(c, n, dev) = fit_plane(pts);  // nearly planar about another line
       if (dev > planar_tol) continue;
       std::vector<TopoDS_Face> faces;
       for (size_t i : members) {
@@ -229,12 +269,23 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
         impl->faces.push_back(faces[k]);
         impl->ids.push_back(id);
         done[members[k]] = 1;
+        for (const auto* line : {&strips[members[k]].a, &strips[members[k]].b})
+          for (const auto& x : *line) {
+            const Eigen::Vector3d to = x - (x - c).dot(n) * n;
+            const auto [it, fresh] = moved.emplace(key(x), std::make_pair(to, true));
+            // Two planes that take a shared point to different places: it stays.
+            if (!fresh && (it->second.first - to).norm() > 1e-9 * (1 + x.norm())) it->second.second = false;
+          }
       }
     }
   }
   for (size_t si = 0; si < strips.size(); ++si) {
     if (done[si]) continue;
-    const auto& s = strips[si];
+    // Points it shares with planar faces (where lines meet) move with them.
+    RuledStrip s = strips[si];
+    for (auto* line : {&s.a, &s.b})
+      for (auto& x : *line)
+        if (const auto it = moved.find(key(x)); it != moved.end() && it->second.second) x = it->second.first;
     if (s.a.size() < 2 || s.a.size() != s.b.size()) {
       ++skip;
       continue;

@@ -147,7 +147,7 @@ class StructuredMesher {
   BlockMesh run(const Context& ctx) {
     const auto& solids = d_.shapes.impl().solids;
     for (size_t b = 0; b < solids.size(); ++b) {
-      cubes_.push_back(decompose::cube_topology(solids[b], d_.smooth_angle, d_.shapes.impl().origin));
+      cubes_.push_back(decompose::cube_topology(solids[b], d_.smooth_angle, d_.sliver_width, d_.shapes.impl().origin));
       if (!cubes_.back().ok)
         throw StageError("hexmesh", "region " + std::to_string(b) + " is not a block: " + cubes_.back().why);
     }

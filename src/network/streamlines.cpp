@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -44,9 +45,10 @@ class PointGrid {
     Vec3 x;
     int piece;
     double radius;
+    size_t index;  ///< in the piece's polyline
   };
-  void add(MedialSurfaceId s, const Vec3& x, int piece, double radius) {
-    cells_[key(s, cell_of(x))].push_back({x, piece, radius});
+  void add(MedialSurfaceId s, const Vec3& x, int piece, double radius, size_t index) {
+    cells_[key(s, cell_of(x))].push_back({x, piece, radius, index});
   }
   /// Nearest entry within `radius` of x on surface s for which `accept` holds.
   template <class Accept>
@@ -182,7 +184,7 @@ class Tracer {
     sl.polyline.push_back(p.x);
     sl.radius.push_back(radius_at(mesh(sl.surface), p));
     triangles_[piece].push_back(p.triangle);
-    grid_.add(sl.surface, p.x, piece, sl.radius.back());
+    grid_.add(sl.surface, p.x, piece, sl.radius.back(), sl.polyline.size() - 1);
   }
 
   /// Type-2: the separatrix directions around the singular triangle (where the cross has a
@@ -380,8 +382,48 @@ class Tracer {
     }
   }
 
-  /// Ends the piece where it came near another streamline or a singular point (true if so).
-  bool try_join(int piece, const SurfaceMesh& m, const SurfacePoint& p, double travelled) {
+  /// The index of the point of `hit`'s line where the tracing piece crosses it, if it meets
+  /// that line at more than 45° away from the line's ends (else it joins the line there): the
+  /// cross field's two branches meet at right angles, and a line met along its own branch is
+  /// one to merge with, not to cross. Lines through the point stay conformal block boundaries
+  /// (paper's network ending on other streamlines leaves T-junctions: a block face that a
+  /// neighbour only partly covers, which no structured mesh of whole blocks can follow).
+  std::optional<size_t> crossing_point(int piece, const PointGrid::Entry& hit, double guard) const {
+    if (!params_.cross_streamlines) return std::nullopt;
+    const auto& sl = net_.streamlines[piece];
+    const auto& o = net_.streamlines[hit.piece];
+    if (sl.polyline.size() < 2 || o.polyline.size() < 3 || triangles_[hit.piece].size() != o.polyline.size())
+      return std::nullopt;
+    size_t k = 0;
+    double best = 1e300;
+    for (size_t i = 0; i < o.polyline.size(); ++i) {
+      const double d = (o.polyline[i] - hit.x).squaredNorm();
+      if (d < best) best = d, k = i;
+    }
+    if (k == 0 || k + 1 >= o.polyline.size() || triangles_[hit.piece][k] < 0) return std::nullopt;
+    if ((o.polyline[k] - o.polyline.front()).norm() < guard || (o.polyline[k] - o.polyline.back()).norm() < guard)
+      return std::nullopt;
+    const Vec3 d = sl.polyline.back() - sl.polyline[sl.polyline.size() - 2];
+    const Vec3 t = o.polyline[k + 1] - o.polyline[k - 1];
+    if (d.norm() == 0 || t.norm() == 0) return std::nullopt;
+    if (std::abs(d.normalized().dot(t.normalized())) > std::cos(kPi / 4)) return std::nullopt;
+    return k;
+  }
+
+  /// Where a trace went through another streamline: that line's piece and point.
+  struct Crossing {
+    int other = -1;
+    Vec3 x = Vec3::Zero();
+    size_t index = 0;  ///< the crossing point's index in the tracing piece's polyline
+  };
+
+  enum class Join { None, Ended, Crossed };
+
+  /// Ends the piece where it came near another streamline or a singular point (Ended), or
+  /// takes it through a streamline it meets at a wide angle (Crossed: the point where they
+  /// cross joins both polylines and p moves there; `crossed` lists the crossings so far, near
+  /// which that line is not met again).
+  Join try_join(int piece, const SurfaceMesh& m, SurfacePoint& p, double travelled, std::vector<Crossing>& crossed) {
     auto& sl = net_.streamlines[piece];
     const double r = join_radius(m, p);
     const Vec3 start = sl.polyline.front();
@@ -403,14 +445,17 @@ class Tracer {
         triangles_[piece].push_back(key.second);
         sl.end = LineEnd::Singularity;
         sl.end_target = l;
-        return true;
+        return Join::Ended;
       }
     }
     const auto* hit = grid_.nearest(sl.surface, p.x, r, [&](const PointGrid::Entry& e) {
       if (e.piece == piece) return false;
       const auto& other = net_.streamlines[e.piece];
+      if (e.index >= other.polyline.size()) return false;  // cut off when its piece ended at a crossing
       if (other.polyline.size() == 1 && other.end == LineEnd::Streamline)
         return false;  // a root found to be another line (join_arrival): its stub is gone
+      for (const auto& c : crossed)
+        if (c.other == e.piece && (e.x - c.x).norm() < guard) return false;  // the line just crossed
       // Siblings from the same singularity start together, and lines ending at it arrive
       // there: not a join near the start.
       const bool at_own = other.singularity == sl.singularity ||
@@ -419,7 +464,7 @@ class Tracer {
       if (other.parent == sl.parent && sl.parent >= 0 && (e.x - start).norm() < guard) return false;
       return true;
     });
-    if (!hit) return false;
+    if (!hit) return Join::None;
     // Reaching the first stretch of another singular point's streamline is reaching that point.
     const auto& other = net_.streamlines[hit->piece];
     if (other.parent < 0 && other.singularity >= 0 && other.singularity != sl.singularity &&
@@ -430,14 +475,26 @@ class Tracer {
       triangles_[piece].push_back(-1);
       sl.end = LineEnd::Singularity;
       sl.end_target = other.singularity;
-      return true;
+      return Join::Ended;
+    }
+    if (const auto c = crossing_point(piece, *hit, guard)) {
+      // Through it: both lines share the crossing point, which smoothing keeps in place.
+      auto& o = net_.streamlines[hit->piece];
+      const int tri = triangles_[hit->piece][*c];
+      triangles_[hit->piece][*c] = -1;
+      p = {tri, o.polyline[*c]};
+      sl.polyline.push_back(p.x);
+      sl.radius.push_back(o.radius[*c]);
+      triangles_[piece].push_back(-1);
+      crossed.push_back({hit->piece, p.x, sl.polyline.size() - 1});
+      return Join::Crossed;
     }
     sl.polyline.push_back(hit->x);
     sl.radius.push_back(hit->radius);
     triangles_[piece].push_back(-1);
     sl.end = LineEnd::Streamline;
     sl.end_target = hit->piece;
-    return true;
+    return Join::Ended;
   }
 
   /// A root whose direction is that of a line already arriving at its singularity is that
@@ -478,7 +535,16 @@ class Tracer {
     return false;
   }
 
+  /// Traces the piece; one that went through streamlines and then got lost ends at the first
+  /// of them instead (joined there, as it would have without crossing).
   void trace(const Seed& seed) {
+    std::vector<Crossing> crossed;
+    trace_piece(seed, crossed);
+    if (!end_at_first_crossing(seed.piece, crossed))
+      for (const auto& c : crossed) net_.crossings.push_back({seed.piece, c.other, c.x});
+  }
+
+  void trace_piece(const Seed& seed, std::vector<Crossing>& crossed) {
     const int piece = seed.piece;
     const MedialSurfaceId s = net_.streamlines[piece].surface;
     const SurfaceMesh& m = mesh(s);
@@ -489,7 +555,7 @@ class Tracer {
     Vec3 dir = seed.direction;
     double travelled = 0;
     if (join_arrival(piece)) return;
-    if (try_join(piece, m, p, travelled)) return;
+    if (try_join(piece, m, p, travelled, crossed) == Join::Ended) return;
     const double max_length = params_.max_length * model_.diagonal;
     int short_steps = 0;
     while (travelled < max_length) {
@@ -521,10 +587,24 @@ class Tracer {
         sl.end_target = st->second;
         return;
       }
-      if (try_join(piece, m, p, travelled)) return;
+      if (try_join(piece, m, p, travelled, crossed) == Join::Ended) return;
     }
     net_.streamlines[piece].end = LineEnd::Open;
     net_.streamlines[piece].why = "longer than the limit";
+  }
+
+  /// Ends a lost piece at the first streamline it crossed (false if it is not lost, or crossed none).
+  bool end_at_first_crossing(int piece, const std::vector<Crossing>& crossed) {
+    auto& sl = net_.streamlines[piece];
+    if (crossed.empty() || sl.end != LineEnd::Open) return false;
+    const size_t n = crossed.front().index + 1;
+    sl.polyline.resize(n);
+    sl.radius.resize(n);
+    triangles_[piece].resize(n);
+    sl.end = LineEnd::Streamline;
+    sl.end_target = crossed.front().other;
+    sl.why.clear();
+    return true;
   }
 
   /// The piece reached its surface's border at p going along dir: the boundary (radius → 0),
@@ -585,6 +665,10 @@ class Tracer {
     }
     net_.streamlines[piece].end = LineEnd::MedialEdge;
     net_.streamlines[piece].end_target = best_d <= seam_distance ? best_e.value : -1;
+    // The piece and its continuations meet exactly on the seam, so that their partition
+    // strips share their end lines (a gap there leaves the cut open).
+    const double seam_r = exact_.distance_to_boundary_fast(best_x);
+    if ((best_x - p.x).norm() > 0) push_point_raw(piece, best_x, seam_r);
     const std::vector<int> assoc = net_.streamlines[piece].associated;
     int joined_to = -1;
     for (MedialSurfaceId s2 : next) {
@@ -641,6 +725,7 @@ class Tracer {
       net_.streamlines[id].associated = shared;
       if (np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
       crossings_[s2.value].emplace_back(p2.x, id);
+      push_point_raw(id, best_x, seam_r);
       push_point(id, p2);
       // Go on from a little way in (on the border, and at corners, the triangle is ambiguous),
       // along the field's branch nearest d2 that leads into the surface.

@@ -5,7 +5,9 @@
 // reaching a medial edge continues into the other surfaces there that share a boundary
 // entity with it (two on a non-degenerate edge), turned so that its partition surface stays
 // smooth; it stops on the boundary (ball radius → 0), at a singularity, or where it comes
-// within r/3 of another streamline (r the local radius), which it then joins.
+// within r/3 of another streamline (r the local radius) running its way, which it then joins.
+// A streamline met across (at more than 45°) is crossed, so that the blocks on both sides
+// of it meet face to face rather than at a T.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -54,6 +56,10 @@ struct NetworkParams {
   /// the length it has travelled (and the point is ahead, within 45°): near singular points the
   /// field turns fast and a separatrix traced from one end misses the other by a few degrees.
   double singular_capture = 0.15;
+  /// A trace meeting another streamline at more than 45° goes through it (both lines then
+  /// share the crossing point) rather than ending there; one that gets lost afterwards ends
+  /// at the first line it crossed. Off: every meeting is a join (the paper's network).
+  bool cross_streamlines = true;
   /// A trace ends on the boundary where the radius drops below this times the medial spacing.
   double boundary_radius = 0.5;
   /// A border away from every medial edge is the boundary if the radius there is below this
@@ -73,6 +79,14 @@ struct LineNetwork {
   /// Type-1 carried by a medial edge: the ends at a medial vertex, 0–2).
   std::vector<int> seeded_ends;
   int dangling = 0;       ///< pieces ending Open
+  /// Points where a streamline goes through another it met at more than 45°: a point of
+  /// both polylines.
+  struct Crossing {
+    int piece = -1;  ///< the piece that crossed
+    int other = -1;  ///< the piece it went through
+    Vec3 x = Vec3::Zero();
+  };
+  std::vector<Crossing> crossings;
   int partitions = 0;     ///< number of partition ids handed out
   /// Type-2 points whose separatrices were not all found as zero crossings of the field
   /// (their streamlines then start at even angles from the one found).

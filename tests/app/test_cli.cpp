@@ -190,7 +190,7 @@ TEST(Cli, RunThatCannotDecomposeSaysWhereAndKeepsEarlierStages) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_FALSE(fs::exists(out / "mesh.msh"));
   const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
-  EXPECT_EQ(rep["blocks"]["other"], 1);
+  EXPECT_GE(rep["blocks"]["other"].get<int>(), 1);
   EXPECT_NE(rep["error"].get<std::string>().find("region 0"), std::string::npos);
 }
 

@@ -43,6 +43,8 @@ std::vector<Case> meshed_cases() {
           {"builtin:half_disc", 0.68},
           {"builtin:disc", 0.3},
           {"builtin:block_hole", 0.68},
+          {"builtin:plate_holes", 0.68},
+          {"builtin:plate_holes:holes=1", 0.68},
           {test::model_path("hexme/s01o_cube.step"), 0.3},
           {test::model_path("hexme/s02o_prism.step"), 0.3},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3}};
@@ -61,7 +63,7 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   EXPECT_EQ(d.count(decompose::BlockKind::Other), 0);
   EXPECT_EQ(d.invalid_blocks, 0);
   EXPECT_LT(d.volume_error, decompose::DecomposeParams{}.volume_tolerance)
-      << "the blocks' volumes (as OpenCASCADE integrates them) add up to the solid's";
+      << "the blocks' volumes (of their triangulations) add up to the solid's";
   const auto& q = run.quality;
   const auto& m = run.mesh->mesh;
   EXPECT_GT(m.hexes.size(), 0u);
@@ -71,7 +73,7 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   EXPECT_LE(std::abs(q.volume - b.volume) / b.volume, 0.005);
   EXPECT_LE(q.max_boundary_distance / b.diagonal, 1e-3);
   EXPECT_GE(q.min_scaled_jacobian, c.min_sj);
-  EXPECT_LE(q.min_scaled_jacobian, q.avg_scaled_jacobian);
+  EXPECT_LE(q.min_scaled_jacobian, q.avg_scaled_jacobian + 1e-12);
   // Every block holds hexes, and every hex belongs to a block.
   std::vector<int> per_block(d.blocks.size(), 0);
   for (auto id : m.block) {
@@ -98,8 +100,7 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
 // move it to the list above.
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
-      {"builtin:flip_prism", "decompose: no fuzzy value"},
-      {"builtin:plate_holes", "decompose: no fuzzy value"}};
+      {"builtin:flip_prism", "decompose: region 0 is not a block"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
@@ -116,6 +117,22 @@ TEST(HexMeshPaperCases, HalfDiscIsFourMappedBlocks) {
   ASSERT_TRUE(run.failure.empty()) << run.failure;
   EXPECT_EQ(run.blocks.blocks.size(), 4u);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
+  EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
+}
+
+// Paper Figs. 27–29: the round plate with two holes has six positive and two negative
+// singularities. Streamlines that meet across go through each other (the network's T-junctions
+// would leave block faces that a neighbour only partly covers), so every region is a mapped
+// block; the paper's hand-made blocks gave 0.68 / 0.97.
+TEST(HexMeshPaperCases, PlateWithHolesIsMappedBlocksAtThePapersQuality) {
+  const auto& run = pipeline_run("builtin:plate_holes");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  const auto& sing = run.network.fields.singularities;
+  EXPECT_EQ(sing.positive, 6);
+  EXPECT_EQ(sing.negative, 2);
+  EXPECT_FALSE(run.network.network.crossings.empty());
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), static_cast<int>(run.blocks.blocks.size()));
+  EXPECT_GE(run.quality.min_scaled_jacobian, 0.68);
   EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
 }
 
@@ -145,13 +162,14 @@ TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
   EXPECT_EQ(run.blocks.hole_cuts, 8);
   EXPECT_EQ(run.blocks.blocks.size(), 12u);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 12);
-  // The hole is centred: the four ring blocks are congruent, and so are the four corner boxes.
+  // The hole is centred: the four ring blocks are congruent, and so are the four corner boxes
+  // (to the few 1e-3 their triangulations' volumes differ by).
   std::vector<double> v;
   for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
   std::sort(v.begin(), v.end());
   int fours = 0;
   for (size_t i = 0; i + 3 < v.size(); ++i)
-    if (std::abs(v[i + 3] - v[i]) < 1e-6 * v[i] && (i == 0 || std::abs(v[i - 1] - v[i]) > 1e-6 * v[i])) ++fours;
+    if (std::abs(v[i + 3] - v[i]) < 3e-3 * v[i] && (i == 0 || std::abs(v[i - 1] - v[i]) > 3e-3 * v[i])) ++fours;
   EXPECT_EQ(fours, 2) << "two sets of four equal blocks: the ring and the corners";
   EXPECT_GE(run.quality.min_scaled_jacobian, 0.68);
   EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);

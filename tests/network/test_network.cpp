@@ -3,6 +3,8 @@
 // paper's own cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -319,6 +321,30 @@ TEST(PartitionCrossings, PiercingCountsSharedLinesDoNot) {
   EXPECT_EQ(partition::find_crossings({xz, half}, 0.5).size(), 0u);   // meets y = 0 along its edge
   EXPECT_EQ(partition::find_crossings({yz, beside}, 0.5).size(), 0u);
   EXPECT_EQ(partition::find_crossings({xz, beside}, 0.5).size(), 0u);
+}
+
+// Streamlines that meet across go through each other: the crossing point is a point of both
+// polylines (so their partition strips share the ruling there), the two meet at more than 45°
+// there, and the plate with holes, whose separatrices run into each other, has such points.
+TEST(NetworkPaperCases, CrossingStreamlinesShareTheirCrossingPoint) {
+  for (const char* spec : {"builtin:plate_holes", "builtin:half_disc", "builtin:disc"}) {
+    const auto& net = network_run(spec).run.network;
+    if (std::string(spec) == "builtin:plate_holes") {
+      EXPECT_FALSE(net.crossings.empty()) << spec;
+    }
+    for (const auto& c : net.crossings) {
+      std::array<Eigen::Vector3d, 2> tangent;
+      for (int side = 0; side < 2; ++side) {
+        const auto& pl = net.streamlines.at(side == 0 ? c.piece : c.other).polyline;
+        const auto it = std::find(pl.begin(), pl.end(), c.x);
+        ASSERT_NE(it, pl.end()) << spec << ": the crossing is not a point of piece " << (side ? c.other : c.piece);
+        const size_t k = it - pl.begin();
+        ASSERT_TRUE(k > 0 && k + 1 < pl.size()) << spec << ": a crossing at the end of a piece";
+        tangent[side] = (pl[k + 1] - pl[k - 1]).normalized();
+      }
+      EXPECT_LT(std::abs(tangent[0].dot(tangent[1])), std::cos(M_PI / 6)) << spec << " at " << c.x.transpose();
+    }
+  }
 }
 
 // On the paper's cases the partition surfaces meet only along shared lines.
