@@ -16,11 +16,14 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
+#include <set>
 
 #include "core/error.h"
 #include "decompose/block_topology.h"
 #include "decompose/occ_blocks.h"
 #include "hexmesh/block_mesher.h"
+#include "hexmesh/smooth.h"
 
 namespace mhx::hexmesh {
 
@@ -46,10 +49,12 @@ class FaceProjector {
     }
   }
   /// The nearest point of the faces to p, or p itself when no face has one inside its trim.
-  Vec3 project(const Vec3& p, double tol) const {
+  Vec3 project(const Vec3& p, double tol) const { return nearest(p, tol).value_or(p); }
+  /// The nearest point of the faces to p inside their trims, if any.
+  std::optional<Vec3> nearest(const Vec3& p, double tol) const {
     const gp_Pnt q(p.x(), p.y(), p.z());
     double best = 1e300;
-    Vec3 out = p;
+    std::optional<Vec3> out;
     for (const auto& e : entries_) {
       const gp_Pnt2d uv = e.surface->ValueOfUV(q, tol);
       if (e.classifier->Perform(uv) == TopAbs_OUT) continue;
@@ -173,6 +178,14 @@ class StructuredMesher {
       mesh_block(b);
       ctx.report("hexmesh", static_cast<double>(b + 1) / cubes_.size());
     }
+    // Smoothing: nodes inside the solid move freely, nodes on one boundary side stay on its
+    // faces, nodes on two or more (edges and corners of the boundary) stay where they are.
+    NodeFreedom freedom;
+    freedom.kind.assign(out_.mesh.nodes.size(), NodeFreedom::kFree);
+    for (const auto& [node, sides] : node_sides_)
+      freedom.kind[node] = sides.size() == 1 ? *sides.begin() : NodeFreedom::kFixed;
+    freedom.project = [&](int side, const Vec3& p) { return boundary_sides_[side]->nearest(p, 1e-7 * h_); };
+    out_.smoothing = smooth_mesh(out_.mesh, freedom, smooth_);
     return std::move(out_);
   }
 
@@ -246,7 +259,7 @@ class StructuredMesher {
     auto set = [&](int i, int j, int node) { sn.nodes[static_cast<size_t>(j) * (sn.n1 + 1) + i] = node; };
     for (int i = 0; i <= sn.n1; ++i) set(i, 0, border[0][i]), set(i, sn.n2, border[2][sn.n1 - i]);
     for (int j = 0; j <= sn.n2; ++j) set(sn.n1, j, border[1][j]), set(0, j, border[3][sn.n2 - j]);
-    const FaceProjector projector(cube.sides[s]);
+    auto projector = std::make_unique<FaceProjector>(cube.sides[s]);
     auto X = [&](int i, int j) -> const Vec3& { return out_.mesh.nodes[sn.at(i, j)]; };
     for (int j = 1; j < sn.n2; ++j)
       for (int i = 1; i < sn.n1; ++i) {
@@ -254,8 +267,17 @@ class StructuredMesher {
         const Vec3 p = (1 - v) * X(i, 0) + v * X(i, sn.n2) + (1 - u) * X(0, j) + u * X(sn.n1, j) -
                        ((1 - u) * (1 - v) * X(0, 0) + u * (1 - v) * X(sn.n1, 0) + u * v * X(sn.n1, sn.n2) +
                         (1 - u) * v * X(0, sn.n2));
-        set(i, j, new_node(projector.project(p, 1e-7 * h_)));
+        set(i, j, new_node(projector->project(p, 1e-7 * h_)));
       }
+    // A side on the solid's boundary: its nodes stay on its faces when smoothed.
+    const auto& origin = d_.shapes.impl().origin;
+    if (std::none_of(cube.sides[s].begin(), cube.sides[s].end(), [&](const TopoDS_Face& f) {
+          return origin.IsBound(f) && origin.Find(f) >= 0;
+        })) {
+      const int id = static_cast<int>(boundary_sides_.size());
+      boundary_sides_.push_back(std::move(projector));
+      for (int node : sn.nodes) node_sides_[node].insert(id);
+    }
     return sides_.emplace(sorted, std::move(sn)).first->second;
   }
 
@@ -341,6 +363,9 @@ class StructuredMesher {
   std::vector<int> intervals_;
   std::map<int, ChainNodes> chain_nodes_;
   std::map<std::array<int, 4>, SideNodes> sides_;
+  std::vector<std::unique_ptr<FaceProjector>> boundary_sides_;  ///< sides on the solid's boundary
+  std::map<int, std::set<int>> node_sides_;                      ///< node -> the boundary sides it is on
+  SmoothParams smooth_;
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "core/context.h"
 #include "decompose/decompose.h"
 #include "hexmesh/hex_mesh.h"
+#include "hexmesh/smooth.h"
 
 namespace mhx::hexmesh {
 
@@ -32,6 +33,7 @@ struct BlockMesh {
   double size = 0;           ///< element size used, model units
   int curve_classes = 0;     ///< classes of curves that must have the same number of intervals
   int curves = 0;            ///< curves of the block faces
+  SmoothStats smoothing;     ///< what smoothing did (the structured mesher's)
 };
 
 /// \brief The mesh as a Gmsh .msh file of `version` (4.1 or 2.2): one discrete volume and

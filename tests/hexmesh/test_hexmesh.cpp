@@ -30,24 +30,25 @@ const app::PipelineRun& pipeline_run(const std::string& input) {
 struct Case {
   std::string input;
   double min_sj;  ///< the bar: 0.68 on the paper's kinds of parts, 0.3 elsewhere
+  double avg_sj;  ///< and an average of 0.94 on the paper's kinds
 };
 
 std::vector<Case> meshed_cases() {
-  return {{"builtin:box", 0.68},
-          {"builtin:l_bracket", 0.3},
-          {"builtin:plate_boss", 0.68},
-          {"builtin:long_prism", 0.68},
-          {"builtin:short_prism", 0.68},
-          {"builtin:long_prism:n=5", 0.68},
-          {"builtin:short_prism:n=5", 0.68},
-          {"builtin:half_disc", 0.68},
-          {"builtin:disc", 0.3},
-          {"builtin:block_hole", 0.68},
-          {"builtin:plate_holes", 0.68},
-          {"builtin:plate_holes:holes=1", 0.68},
-          {test::model_path("hexme/s01o_cube.step"), 0.3},
-          {test::model_path("hexme/s02o_prism.step"), 0.3},
-          {test::model_path("hexme/s03o_pentagon.step"), 0.3}};
+  return {{"builtin:box", 0.68, 0.94},
+          {"builtin:l_bracket", 0.3, 0},
+          {"builtin:plate_boss", 0.68, 0.94},
+          {"builtin:long_prism", 0.68, 0.94},
+          {"builtin:short_prism", 0.68, 0.94},
+          {"builtin:long_prism:n=5", 0.68, 0.94},
+          {"builtin:short_prism:n=5", 0.68, 0.94},
+          {"builtin:half_disc", 0.68, 0.94},
+          {"builtin:disc", 0.3, 0},
+          {"builtin:block_hole", 0.68, 0.94},
+          {"builtin:plate_holes", 0.68, 0.94},
+          {"builtin:plate_holes:holes=1", 0.68, 0.94},
+          {test::model_path("hexme/s01o_cube.step"), 0.3, 0},
+          {test::model_path("hexme/s02o_prism.step"), 0.3, 0},
+          {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0}};
 }
 
 }  // namespace
@@ -73,6 +74,10 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   EXPECT_LE(std::abs(q.volume - b.volume) / b.volume, 0.005);
   EXPECT_LE(q.max_boundary_distance / b.diagonal, 1e-3);
   EXPECT_GE(q.min_scaled_jacobian, c.min_sj);
+  EXPECT_GE(q.avg_scaled_jacobian, c.avg_sj);
+  // Smoothing never made the worst hex worse (the report's figures are after it).
+  EXPECT_GE(run.mesh->smoothing.min_after, run.mesh->smoothing.min_before);
+  EXPECT_NEAR(run.mesh->smoothing.min_after, q.min_scaled_jacobian, 1e-12);
   EXPECT_LE(q.min_scaled_jacobian, q.avg_scaled_jacobian + 1e-12);
   // Every block holds hexes, and every hex belongs to a block.
   std::vector<int> per_block(d.blocks.size(), 0);
@@ -108,6 +113,19 @@ TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
       EXPECT_GT(run.quality.inverted + run.quality.nonconformal_faces, 0) << input;
     }
   }
+}
+
+// The long triangular prism's three blocks have 60° and 120° corners, which transfinite
+// interpolation spreads over every hex (mean scaled Jacobian 0.93); smoothing keeps the lean at
+// the corners and brings the mean over the paper's 0.94.
+TEST(HexMeshSmoothing, LongPrismMeetsTheAverageBar) {
+  const auto& run = pipeline_run("builtin:long_prism");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  const auto& st = run.mesh->smoothing;
+  EXPECT_GT(st.moves, 0);
+  EXPECT_LT(st.avg_before, 0.94);
+  EXPECT_GE(st.avg_after, 0.94);
+  EXPECT_NEAR(st.avg_after, run.quality.avg_scaled_jacobian, 1e-12);
 }
 
 // Paper Fig. 15: the half-disc's two negative singularities and their separatrices cut it into

@@ -1,11 +1,12 @@
 // Hex quality measures on hand-made hexes: the scaled Jacobian's known values and invariances,
-// exact trilinear volumes, and the conformity check.
+// exact trilinear volumes, the conformity check, and quality-guarded smoothing.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "hexmesh/hex_mesh.h"
+#include "hexmesh/smooth.h"
 
 using namespace mhx;
 using hexmesh::Vec3;
@@ -93,4 +94,75 @@ TEST(MeshQuality, SharedFaceIsConformalAShiftedOneIsNot) {
   m.hexes[1][0] = base + 0, m.hexes[1][3] = base + 2, m.hexes[1][4] = base + 1, m.hexes[1][7] = base + 3;
   q = hexmesh::assess_quality(m, dist, 1e-6);
   EXPECT_EQ(q.nonconformal_faces, 2);
+}
+
+namespace {
+
+/// An n×n×n grid of unit hexes, node (i, j, k) at index (k (n+1) + j)(n+1) + i.
+hexmesh::HexMesh grid(int n) {
+  hexmesh::HexMesh m;
+  auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) m.nodes.emplace_back(i, j, k);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        m.hexes.push_back({id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+                           id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)});
+        m.block.push_back(BlockId(0));
+      }
+  return m;
+}
+
+}  // namespace
+
+// Smoothing a 3×3×3 grid whose interior nodes were pushed aside, and whose bottom-face nodes
+// were slid along that face: the interior nodes come back towards the regular grid, the face's
+// nodes stay on it (z = 0), the fixed ones do not move, the worst hex gets no worse and the
+// mean scaled Jacobian rises.
+TEST(Smoothing, RestoresADisturbedGridKeepingConstraints) {
+  const int n = 3;
+  hexmesh::HexMesh m = grid(n);
+  hexmesh::NodeFreedom freedom;
+  freedom.kind.assign(m.nodes.size(), hexmesh::NodeFreedom::kFixed);
+  for (size_t v = 0; v < m.nodes.size(); ++v) {
+    const Vec3& p = m.nodes[v];
+    const bool inside = p.minCoeff() > 0 && p.maxCoeff() < n;
+    const bool bottom = p.z() == 0 && p.x() > 0 && p.x() < n && p.y() > 0 && p.y() < n;
+    if (inside) freedom.kind[v] = hexmesh::NodeFreedom::kFree, m.nodes[v] += Vec3(0.3, -0.2, 0.25);
+    if (bottom) freedom.kind[v] = 0, m.nodes[v] += Vec3(0.3, 0.2, 0);
+  }
+  freedom.project = [](int surface, const Vec3& p) -> std::optional<Vec3> {
+    EXPECT_EQ(surface, 0);
+    return Vec3(p.x(), p.y(), 0);
+  };
+  const hexmesh::HexMesh before = m;
+  const auto st = hexmesh::smooth_mesh(m, freedom);
+  EXPECT_GT(st.moves, 0);
+  EXPECT_GE(st.min_after, st.min_before);
+  EXPECT_GT(st.avg_after, st.avg_before + 0.02);
+  double worst_before = 1, worst_after = 1;
+  for (size_t h = 0; h < m.hexes.size(); ++h) {
+    std::array<Vec3, 8> a, b;
+    for (int k = 0; k < 8; ++k) a[k] = before.nodes[m.hexes[h][k]], b[k] = m.nodes[m.hexes[h][k]];
+    worst_before = std::min(worst_before, hexmesh::scaled_jacobian(a));
+    worst_after = std::min(worst_after, hexmesh::scaled_jacobian(b));
+  }
+  EXPECT_NEAR(worst_after, st.min_after, 1e-12);
+  EXPECT_GE(worst_after, worst_before);
+  for (size_t v = 0; v < m.nodes.size(); ++v) {
+    if (freedom.kind[v] == hexmesh::NodeFreedom::kFixed) {
+      EXPECT_EQ(m.nodes[v], before.nodes[v]) << v;
+    }
+    if (freedom.kind[v] == 0) {
+      EXPECT_EQ(m.nodes[v].z(), 0.0) << v;
+    }
+  }
+  // The interior nodes are nearer the regular grid than they were pushed.
+  const hexmesh::HexMesh regular = grid(n);
+  for (size_t v = 0; v < m.nodes.size(); ++v)
+    if (freedom.kind[v] == hexmesh::NodeFreedom::kFree) {
+      EXPECT_LT((m.nodes[v] - regular.nodes[v]).norm(), (before.nodes[v] - regular.nodes[v]).norm()) << v;
+    }
 }
