@@ -89,8 +89,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   for (int i = 1; i < argc; ++i) inputs.emplace_back(argv[i]);
   if (inputs.empty())
-    inputs = {"builtin:half_disc",  "builtin:disc", "builtin:block_hole", "builtin:short_prism:n=5", "builtin:long_prism", "builtin:plate_boss",
-              "builtin:l_bracket",   std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s02o_prism.step",
+    inputs = {"builtin:half_disc",         "builtin:disc",      "builtin:block_hole", "builtin:plate_holes",
+              "builtin:short_prism:n=5",   "builtin:long_prism", "builtin:plate_boss", "builtin:l_bracket",
+              std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s02o_prism.step",
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s03o_pentagon.step"};
   std::printf("| model | medialhex hexes | min / avg SJ | time | Gmsh subdivision hexes | min / avg SJ | time |\n");
   std::printf("|---|---|---|---|---|---|---|\n");

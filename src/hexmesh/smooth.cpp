@@ -88,10 +88,10 @@ SmoothStats smooth_mesh(HexMesh& mesh, const NodeFreedom& freedom, const SmoothP
       }
     }
     st.moves += moved;
-    // Done when a pass raises the mean scaled Jacobian by less than 1e-5.
+    // Done when a pass raises the mean scaled Jacobian by less than 1e-4.
     double total = 0;
     for (double q : sj) total += q;
-    if (moved == 0 || total - last_total < 1e-5 * static_cast<double>(nh)) break;
+    if (moved == 0 || total - last_total < 1e-4 * static_cast<double>(nh)) break;
     last_total = total;
   }
   summarise(st.avg_after, st.min_after);

@@ -25,7 +25,7 @@ struct NodeFreedom {
 
 struct SmoothParams {
   int passes = 30;  ///< at most this many sweeps over the movable nodes (0: no smoothing); they
-                    ///< stop when one raises the mean scaled Jacobian by less than 1e-5
+                    ///< stop when one raises the mean scaled Jacobian by less than 1e-4
 };
 
 struct SmoothStats {
