@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 
+#include "core/error.h"
 #include "test_support.h"
 
 using namespace mhx;
@@ -105,13 +106,29 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
 // move it to the list above.
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
-      {"builtin:flip_prism", "decompose: region 0 is not a block"}};
+      {"builtin:flip_prism", "decompose: region 0 is not a block"},
+      {test::model_path("hexme/s07o_notch.step"), "decompose: no fuzzy value gave a usable split"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
     if (run.mesh) {  // a mesh kept to be looked at must be one the checks reject
       EXPECT_GT(run.quality.inverted + run.quality.nonconformal_faces, 0) << input;
     }
+  }
+}
+
+// HexMe s11o (a cube with a cylinder boss): the boss's axis is a degenerate medial object
+// (balls touching the cylinder along circles), which stage 2 refuses by name: the pipeline
+// stops there with that reason, before any block is made.
+TEST(HexMeshKnownGaps, DegenerateMedialObjectStopsAtStageTwo) {
+  app::RunOptions opt;
+  opt.network.fields.medial.check_stride = 50;
+  try {
+    app::run_pipeline(test::model_path("hexme/s11o_cube_cyl.step"), opt, {});
+    ADD_FAILURE() << "s11o went through stage 2";
+  } catch (const StageError& e) {
+    EXPECT_EQ(e.stage, "medial");
+    EXPECT_NE(std::string(e.what()).find("degenerate medial object"), std::string::npos) << e.what();
   }
 }
 
