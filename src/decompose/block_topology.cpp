@@ -117,8 +117,13 @@ CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle, doubl
   // Slivers: faces narrower than `sliver_width` (where cuts meet a little apart, within the
   // splitter's fuzzy value) belong to the neighbour across their long side that they go on
   // most smoothly from.
+  // Only slivers that are a patch of their own: one already part of a larger face (a piece of
+  // a cut) would fuse that face with another.
+  std::vector<int> members(nf, 0);
+  for (int i = 0; i < nf; ++i) ++members[find(parent, i)];
   if (sliver_width > 0)
     for (int i = 0; i < nf; ++i) {
+      if (members[find(parent, i)] > 1) continue;
       double longest = 0;
       for (TopExp_Explorer x(oriented[i], TopAbs_EDGE); x.More(); x.Next())
         longest = std::max(longest, edge_length(TopoDS::Edge(x.Current())));
@@ -242,7 +247,10 @@ CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle, doubl
     BRepAdaptor_Curve c(chain.edges.front());
     const double t0 = c.FirstParameter(), t1 = c.LastParameter();
     const bool from_first = c.Value(t0).SquareDistance(a) <= c.Value(t1).SquareDistance(a);
-    return gp_Vec(a, c.Value(from_first ? t0 + 0.1 * (t1 - t0) : t1 - 0.1 * (t1 - t0)));
+    gp_Pnt p;
+    gp_Vec d;
+    c.D1(from_first ? t0 : t1, p, d);  // the tangent at the corner, not a chord near it
+    return from_first ? d : d.Reversed();
   };
   if (std::count(cube.begin(), cube.end(), -1) == 0) {
     const gp_Vec a = leaving(cube[1]), b = leaving(cube[3]), c = leaving(cube[4]);

@@ -35,6 +35,7 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Iterator.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
@@ -101,9 +102,24 @@ gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end) {
   return len > 0 ? d / len : d;
 }
 
-/// Whether the edge bounds its face (not an internal edge left by a cut ending in the face).
+/// Whether the edge bounds its face (not an internal edge left by a cut ending in the face),
+/// or the face its solid.
 bool bounds(const TopoDS_Shape& edge) {
   return edge.Orientation() == TopAbs_FORWARD || edge.Orientation() == TopAbs_REVERSED;
+}
+
+/// The bounding edges of `wire` in order around `face`, without degenerate ones. The wire
+/// explorer may skip edges of a wire that also holds INTERNAL ones, so those go first.
+std::vector<TopoDS_Edge> ordered_edges(const TopoDS_Wire& wire, const TopoDS_Face& face) {
+  BRep_Builder builder;
+  TopoDS_Wire bounding;
+  builder.MakeWire(bounding);
+  for (TopoDS_Iterator it(wire); it.More(); it.Next())
+    if (bounds(it.Value())) builder.Add(bounding, it.Value());
+  std::vector<TopoDS_Edge> out;
+  for (BRepTools_WireExplorer we(bounding, face); we.More(); we.Next())
+    if (!BRep_Tool::Degenerated(we.Current())) out.push_back(we.Current());
+  return out;
 }
 
 /// Corners, curves and holes of one face.
@@ -119,9 +135,7 @@ BlockFace classify_face(const TopoDS_Face& face, double corner_angle) {
     for (TopExp_Explorer e(w.Current(), TopAbs_EDGE); e.More() && !boundary; e.Next()) boundary = bounds(e.Current());
     if (boundary && !w.Current().IsSame(outer)) ++out.holes;
   }
-  std::vector<TopoDS_Edge> ordered;
-  for (BRepTools_WireExplorer we(outer, face); we.More(); we.Next())
-    if (!BRep_Tool::Degenerated(we.Current()) && bounds(we.Current())) ordered.push_back(we.Current());
+  const std::vector<TopoDS_Edge> ordered = ordered_edges(outer, face);
   const size_t n = ordered.size();
   for (size_t i = 0; i < n; ++i) {
     const gp_Vec in = oriented_tangent(ordered[i], true);
@@ -245,9 +259,16 @@ double volume_of(const TopoDS_Shape& s, double deflection, Vec3* centre = nullpt
   Vec3 moment = Vec3::Zero();
   for (TopExp_Explorer f(s, TopAbs_FACE); f.More(); f.Next()) {
     const TopoDS_Face& face = TopoDS::Face(f.Current());
+    if (!bounds(face)) continue;  // an internal face encloses nothing
     TopLoc_Location loc;
     const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull()) continue;
+    if (tri.IsNull()) {
+      // Not triangulated: OpenCASCADE's integration after all.
+      GProp_GProps props;
+      BRepGProp::VolumeProperties(s, props, 1e-7);
+      if (centre) *centre = to_vec(props.CentreOfMass().XYZ());
+      return props.Mass();
+    }
     const bool flip = face.Orientation() == TopAbs_REVERSED;
     for (int i = 1; i <= tri->NbTriangles(); ++i) {
       int a, b, c;
@@ -394,14 +415,19 @@ std::pair<SplitResult, double> split_until_accepted(const TopoDS_Shape& shape,
     const double err = std::abs(r.volume - solid_volume) / solid_volume;
     if (!tools.empty())
       ctx.info("decompose: fuzzy " + std::to_string(rel) + " of the diagonal: " + std::to_string(r.solids.size()) +
-               " regions, " + std::to_string(r.invalid) + " invalid, volume error " + std::to_string(err) + ", " +
+               " regions, " + std::to_string(r.invalid) + " invalid, " + std::to_string(r.internal) +
+               " cut faces inside regions, volume error " + std::to_string(err) + ", " +
                std::to_string(secs) + " s");
-    if (!best.ok || r.invalid < best.invalid || (r.invalid == best.invalid && err < best_err)) {
+    // Best: fewest invalid regions, then fewest cut faces left inside a region (a cut the
+    // splitter did not make, e.g. at too tight a fuzzy value for faces that nearly meet),
+    // then the volume.
+    const auto rank = [](const SplitResult& x, double e) { return std::make_tuple(x.invalid, x.internal, e); };
+    if (!best.ok || rank(r, err) < rank(best, best_err)) {
       best = std::move(r);
       best_err = err;
       fuzzy_used = fuzzy;
     }
-    if (best.invalid == 0 && best_err < params.volume_tolerance) break;
+    if (best.invalid == 0 && best.internal == 0 && best_err < params.volume_tolerance) break;
   }
   return {std::move(best), best_err};
 }
@@ -527,8 +553,7 @@ std::vector<TopoDS_Face> hole_cuts(const std::vector<TopoDS_Solid>& regions, con
           }
         }
         if (!axis) continue;
-        std::vector<TopoDS_Edge> ordered;
-        for (BRepTools_WireExplorer we(outer, cap); we.More(); we.Next()) ordered.push_back(we.Current());
+        const std::vector<TopoDS_Edge> ordered = ordered_edges(outer, cap);
         if (ring_cuts(ordered, cap, *axis, extent, made, made_planes, out)) continue;
         // A half-plane from the axis towards p, to p or `beyond` past it (none if the same one
         // was made from the other cap of the hole).
@@ -558,7 +583,12 @@ std::vector<TopoDS_Face> hole_cuts(const std::vector<TopoDS_Solid>& regions, con
         }
         if (corners > 0 || ordered.empty()) continue;
         // A smooth outer wire (a round plate): four half-planes at right angles, the first
-        // towards the outer wire's start.
+        // towards the outer wire's start; once per hole (the other cap's wire may start
+        // elsewhere).
+        if (std::any_of(made.begin(), made.end(), [&](const std::pair<gp_Ax1, gp_Dir>& m) {
+              return m.first.IsCoaxial(*axis, 1e-6, 1e-6 * extent);
+            }))
+          continue;
         BRepAdaptor_Curve c0(ordered.front());
         gp_Vec r0(axis->Location(), c0.Value(c0.FirstParameter()));
         r0 -= d * r0.Dot(d);
@@ -571,10 +601,9 @@ std::vector<TopoDS_Face> hole_cuts(const std::vector<TopoDS_Solid>& regions, con
   return out;
 }
 
-}  // namespace
 
-Decomposition decompose_solid(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
-                              const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx) {
+Decomposition decompose_occ(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
+                            const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx) {
   const TopoDS_Shape& shape = solid.impl().shape;
   Decomposition out;
   // Each tool face with the key of what it cuts along: its partition surface, or a plane.
@@ -661,6 +690,19 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   impl->origin = std::move(best.origin);
   out.shapes = BlockShapes(std::move(impl));
   return out;
+}
+
+}  // namespace
+
+Decomposition decompose_solid(const geometry::Solid& solid, const geometry::BoundaryModel& boundary,
+                              const geometry::FaceSet& cuts, const DecomposeParams& params, const Context& ctx) {
+  try {
+    return decompose_occ(solid, boundary, cuts, params, ctx);
+  } catch (const Standard_Failure& e) {
+    const char* what = e.GetMessageString();
+    throw StageError("decompose", std::string("OpenCASCADE failed: ") +
+                                      (what && *what ? what : e.DynamicType()->Name()));
+  }
 }
 
 }  // namespace mhx::decompose

@@ -244,11 +244,12 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
       // The plane keeps the two ends of the medial line farthest apart where they are if it
       // can: other partition surfaces end there (at a singular point, on another line), and
       // projecting them would open a gap of up to the tolerance.
-      Eigen::Vector3d e0 = strips[members.front()].a.front(), e1 = e0;
-      double far = -1;
       std::vector<Eigen::Vector3d> ends;
       for (size_t i : members)
         if (!strips[i].a.empty()) ends.push_back(strips[i].a.front()), ends.push_back(strips[i].a.back());
+      if (ends.empty()) continue;
+      Eigen::Vector3d e0 = ends.front(), e1 = e0;
+      double far = -1;
       for (size_t i = 0; i < ends.size(); ++i)
         for (size_t j = i + 1; j < ends.size(); ++j)
           if ((ends[i] - ends[j]).squaredNorm() > far) far = (ends[i] - ends[j]).squaredNorm(), e0 = ends[i], e1 = ends[j];

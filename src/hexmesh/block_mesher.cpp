@@ -8,6 +8,7 @@
 #include <BRep_Tool.hxx>
 #include <GCPnts_AbscissaPoint.hxx>
 #include <ShapeAnalysis_Surface.hxx>
+#include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
@@ -269,13 +270,16 @@ class StructuredMesher {
                         (1 - u) * v * X(0, sn.n2));
         set(i, j, new_node(projector->project(p, 1e-7 * h_)));
       }
-    // A side on the solid's boundary: its nodes stay on its faces when smoothed.
+    // A side on the solid's boundary (if only in part: a cut may go on from a boundary face
+    // in one logical face): its nodes stay on its boundary faces when smoothed.
     const auto& origin = d_.shapes.impl().origin;
-    if (std::none_of(cube.sides[s].begin(), cube.sides[s].end(), [&](const TopoDS_Face& f) {
-          return origin.IsBound(f) && origin.Find(f) >= 0;
-        })) {
+    std::vector<TopoDS_Face> on_boundary;
+    for (const auto& f : cube.sides[s])
+      if (!origin.IsBound(f) || origin.Find(f) < 0) on_boundary.push_back(f);
+    if (!on_boundary.empty()) {
       const int id = static_cast<int>(boundary_sides_.size());
-      boundary_sides_.push_back(std::move(projector));
+      boundary_sides_.push_back(on_boundary.size() == cube.sides[s].size() ? std::move(projector)
+                                                                           : std::make_unique<FaceProjector>(on_boundary));
       for (int node : sn.nodes) node_sides_[node].insert(id);
     }
     return sides_.emplace(sorted, std::move(sn)).first->second;
@@ -376,7 +380,12 @@ BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double 
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +
                                       (b.why.empty() ? "" : " (" + b.why + ")") + ": only mappable blocks are meshed");
   ctx.report("hexmesh", 0);
-  return StructuredMesher(blocks, h).run(ctx);
+  try {
+    return StructuredMesher(blocks, h).run(ctx);
+  } catch (const Standard_Failure& e) {
+    const char* what = e.GetMessageString();
+    throw StageError("hexmesh", std::string("OpenCASCADE failed: ") + (what && *what ? what : e.DynamicType()->Name()));
+  }
 }
 
 }  // namespace mhx::hexmesh

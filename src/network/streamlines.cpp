@@ -365,9 +365,10 @@ class Tracer {
     return std::max(params_.join_distance * radius_at(m, p), 0.5 * m.mean_edge);
   }
 
-  /// Moves the last stretch of the polyline (10 gaps long, at most half of it) towards c, each
-  /// point by the gap times how close it is to c along the line, so that it runs into c.
-  static void bend_towards(Streamline& sl, const Vec3& c) {
+  /// Moves the last stretch of the polyline (10 gaps long, at most half of it, and not back
+  /// past a point it shares with another line: `tris` −1) towards c, each point by the gap
+  /// times how close it is to c along the line, so that it runs into c.
+  static void bend_towards(Streamline& sl, const std::vector<int>& tris, const Vec3& c) {
     const Vec3 delta = c - sl.polyline.back();
     const double g = delta.norm();
     double total = 0;
@@ -377,7 +378,7 @@ class Tracer {
     double from_end = 0;
     for (size_t i = sl.polyline.size() - 1; i > 0; --i) {
       if (i + 1 < sl.polyline.size()) from_end += (sl.polyline[i + 1] - sl.polyline[i]).norm();
-      if (from_end >= span) break;
+      if (from_end >= span || (i < tris.size() && tris[i] < 0)) break;
       sl.polyline[i] += (1 - (from_end + g) / (span + g)) * delta;
     }
   }
@@ -414,7 +415,9 @@ class Tracer {
   struct Crossing {
     int other = -1;
     Vec3 x = Vec3::Zero();
-    size_t index = 0;  ///< the crossing point's index in the tracing piece's polyline
+    size_t index = 0;        ///< the crossing point's index in the tracing piece's polyline
+    size_t other_index = 0;  ///< and in the other line's
+    int other_triangle = -1;  ///< the other line's triangle there, before the point was pinned
   };
 
   enum class Join { None, Ended, Crossed };
@@ -439,7 +442,7 @@ class Tracer {
                            (p.x - sl.polyline[sl.polyline.size() - 2]).normalized().dot((c - p.x) / gap) >
                                std::cos(kPi / 4);
       if ((gap < r && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
-        if (heading && gap >= r) bend_towards(sl, c);
+        if (heading && gap >= r) bend_towards(sl, triangles_[piece], c);
         sl.polyline.push_back(c);
         sl.radius.push_back(radius_at(m, {key.second, c}));
         triangles_[piece].push_back(key.second);
@@ -486,7 +489,7 @@ class Tracer {
       sl.polyline.push_back(p.x);
       sl.radius.push_back(o.radius[*c]);
       triangles_[piece].push_back(-1);
-      crossed.push_back({hit->piece, p.x, sl.polyline.size() - 1});
+      crossed.push_back({hit->piece, p.x, sl.polyline.size() - 1, *c, tri});
       return Join::Crossed;
     }
     sl.polyline.push_back(hit->x);
@@ -597,6 +600,9 @@ class Tracer {
   bool end_at_first_crossing(int piece, const std::vector<Crossing>& crossed) {
     auto& sl = net_.streamlines[piece];
     if (crossed.empty() || sl.end != LineEnd::Open) return false;
+    // The lines crossed after the first are not crossed after all: their points move again.
+    for (size_t i = 1; i < crossed.size(); ++i)
+      triangles_[crossed[i].other][crossed[i].other_index] = crossed[i].other_triangle;
     const size_t n = crossed.front().index + 1;
     sl.polyline.resize(n);
     sl.radius.resize(n);
