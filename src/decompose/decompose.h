@@ -40,7 +40,7 @@ struct Block {
   std::vector<BlockFace> faces;
   int concave_edges = 0;  ///< edges where the block's boundary is concave
   int logical_faces = 0;  ///< patches of faces that meet smoothly
-  double volume = 0;      ///< model units³
+  double volume = 0;      ///< model units³ (of its triangulation: to about 1e-3)
   Vec3 centroid = Vec3::Zero();
   std::string why;  ///< for Other: what keeps it from being a block (empty otherwise)
   /// Triangulated boundary of the block, for display (#points, #triangles).
@@ -70,10 +70,10 @@ struct DecomposeParams {
   /// result is accepted (below). The partition faces follow their strips to about 1e-3 of the
   /// diagonal, so the first tries are that loose; tight ones are slow where faces nearly meet.
   std::vector<double> fuzzy = {1e-4, 1e-3, 1e-5, 0};
-  /// A split is accepted when its regions are valid and their volumes add up to the solid's
-  /// within this fraction. Loose: OpenCASCADE's volumes of regions bounded by the cuts are
-  /// themselves off by a few 1e-3 (the disc's regions sum to 0.3 % less than the solid, while
-  /// their hex mesh, inscribed in them, has only 0.2 % less); the mesh volume is the real check.
+  /// A split is accepted when its regions are valid, no cut face is left inside one, and their
+  /// volumes (of their triangulations, at 2e-3 of the diagonal) add up to the solid's within
+  /// this fraction. A gap or overlap between cuts shows here; the hex mesh volume is the final
+  /// check.
   double volume_tolerance = 1e-2;
   /// A vertex of a face's boundary is a corner where the boundary turns by more than this, degrees.
   double corner_angle_deg = 40;
