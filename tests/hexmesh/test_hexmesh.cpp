@@ -210,6 +210,22 @@ TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
   EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
 }
 
+// A round plate with one centred hole has no singularity and no corner to cut towards: four
+// half-planes at right angles from the hole's axis (made once, though both caps see the
+// hole) make four ring sectors, meshed with no hex worse than 0.9.
+TEST(HexMeshHoleCuts, RoundPlateWithOneHoleIsFourRingSectors) {
+  const auto& run = pipeline_run("builtin:plate_holes:holes=1");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_EQ(run.blocks.hole_cuts, 4);
+  EXPECT_EQ(run.blocks.blocks.size(), 4u);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
+  std::vector<double> v;
+  for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  EXPECT_LT(*hi - *lo, 3e-3 * *hi) << "four congruent sectors";
+  EXPECT_GE(run.quality.min_scaled_jacobian, 0.9);
+}
+
 // Cuts at concave edges: the L-bracket is three boxes, the plate with a boss ten (nine plate
 // pieces under the boss's side planes, and the boss), all with unit scaled Jacobian.
 TEST(HexMeshConcaveCuts, LBracketAndBossAreBoxes) {
