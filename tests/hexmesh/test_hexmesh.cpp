@@ -187,6 +187,22 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
   EXPECT_LT(v[0], 0.1 * v[1]);
 }
 
+namespace {
+
+/// Checks that `run` cut `hole_cuts` O-grid faces and made `blocks` blocks, all mapped; their
+/// volumes, sorted.
+std::vector<double> mapped_o_grid_volumes(const app::PipelineRun& run, int hole_cuts, int blocks) {
+  EXPECT_EQ(run.blocks.hole_cuts, hole_cuts);
+  EXPECT_EQ(static_cast<int>(run.blocks.blocks.size()), blocks);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), blocks);
+  std::vector<double> v;
+  for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
 // The block with a through hole has no singularity, so no partition surface reaches the hole:
 // a ring O-grid around it (a plane parallel to each side, half-planes from the axis to the
 // ring's corners) makes four ring blocks with 45° corners and eight boxes around them, and
@@ -194,14 +210,9 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
 TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
   const auto& run = pipeline_run("builtin:block_hole");
   ASSERT_TRUE(run.failure.empty()) << run.failure;
-  EXPECT_EQ(run.blocks.hole_cuts, 8);
-  EXPECT_EQ(run.blocks.blocks.size(), 12u);
-  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 12);
   // The hole is centred: the four ring blocks are congruent, and so are the four corner boxes
   // (to the few 1e-3 their triangulations' volumes differ by).
-  std::vector<double> v;
-  for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
-  std::sort(v.begin(), v.end());
+  const std::vector<double> v = mapped_o_grid_volumes(run, 8, 12);
   int fours = 0;
   for (size_t i = 0; i + 3 < v.size(); ++i)
     if (std::abs(v[i + 3] - v[i]) < 3e-3 * v[i] && (i == 0 || std::abs(v[i - 1] - v[i]) > 3e-3 * v[i])) ++fours;
@@ -216,13 +227,9 @@ TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
 TEST(HexMeshHoleCuts, RoundPlateWithOneHoleIsFourRingSectors) {
   const auto& run = pipeline_run("builtin:plate_holes:holes=1");
   ASSERT_TRUE(run.failure.empty()) << run.failure;
-  EXPECT_EQ(run.blocks.hole_cuts, 4);
-  EXPECT_EQ(run.blocks.blocks.size(), 4u);
-  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
-  std::vector<double> v;
-  for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  EXPECT_LT(*hi - *lo, 3e-3 * *hi) << "four congruent sectors";
+  const std::vector<double> v = mapped_o_grid_volumes(run, 4, 4);
+  ASSERT_FALSE(v.empty());
+  EXPECT_LT(v.back() - v.front(), 3e-3 * v.back()) << "four congruent sectors";
   EXPECT_GE(run.quality.min_scaled_jacobian, 0.9);
 }
 
