@@ -353,8 +353,10 @@ struct SplitResult {
   std::vector<TopoDS_Solid> solids;
   TopTools_DataMapOfShapeInteger origin;  ///< split images of the tools -> their keys
   std::vector<char> invalid_ids;          ///< per solid: BRepCheck_Analyzer rejects it
+  std::vector<double> volumes;            ///< per solid (of its triangulation)
+  std::vector<Vec3> centroids;            ///< per solid
   int internal = 0;
-  double volume = 0;
+  double volume = 0;                      ///< Σ volumes
   int invalid = 0;
   bool ok = false;
 };
@@ -380,7 +382,9 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
     }
     for (TopExp_Explorer s(splitter.Shape(), TopAbs_SOLID); s.More(); s.Next()) {
       TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), out.internal);
-      out.volume += volume_of(piece, deflection);
+      out.centroids.emplace_back();
+      out.volumes.push_back(volume_of(piece, deflection, &out.centroids.back()));
+      out.volume += out.volumes.back();
       const bool bad = !BRepCheck_Analyzer(piece).IsValid();
       out.invalid += bad;
       out.invalid_ids.push_back(bad);
@@ -405,8 +409,17 @@ std::pair<SplitResult, double> split_until_accepted(const TopoDS_Shape& shape,
     ctx.report("decompose", 0);
     const double fuzzy = rel * diagonal;
     const auto t0 = std::chrono::steady_clock::now();
-    SplitResult r = tools.empty() ? SplitResult{{TopoDS::Solid(shape)}, {}, {0}, 0, solid_volume, 0, true}
-                                  : split(shape, tools, fuzzy, kDeflection * diagonal);
+    SplitResult r;
+    if (tools.empty()) {
+      r.solids = {TopoDS::Solid(shape)};
+      r.invalid_ids = {0};
+      r.centroids.emplace_back();
+      r.volumes = {volume_of(shape, kDeflection * diagonal, &r.centroids.back())};
+      r.volume = r.volumes.back();
+      r.ok = true;
+    } else {
+      r = split(shape, tools, fuzzy, kDeflection * diagonal);
+    }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!r.ok) {
       ctx.info("decompose: the splitter failed with fuzzy value " + std::to_string(rel) + " of the diagonal");
@@ -640,14 +653,18 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
   // towards them are parts of larger logical faces.
   const double sliver = params.sliver_volume * solid_volume;
   std::vector<TopoDS_Solid> kept;
+  std::vector<double> kept_volumes;
+  std::vector<Vec3> kept_centroids;
   std::string which;  // the invalid regions, by their ids after the slivers are dropped
   for (size_t i = 0; i < best.solids.size(); ++i) {
-    if (std::abs(volume_of(best.solids[i], kDeflection * boundary.diagonal)) < sliver) {
+    if (std::abs(best.volumes[i]) < sliver) {
       ++out.slivers;
       continue;
     }
     if (best.invalid_ids[i]) which += (which.empty() ? "region " : ", ") + std::to_string(kept.size());
     kept.push_back(best.solids[i]);
+    kept_volumes.push_back(best.volumes[i]);
+    kept_centroids.push_back(best.centroids[i]);
   }
   best.solids = std::move(kept);
   if (best.invalid > 0 || best_err > params.volume_tolerance)
@@ -674,7 +691,8 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
   for (size_t i = 0; i < best.solids.size(); ++i) {
     Block b;
     b.id = BlockId(static_cast<int>(i));
-    b.volume = volume_of(best.solids[i], kDeflection * boundary.diagonal, &b.centroid);
+    b.volume = kept_volumes[i];
+    b.centroid = kept_centroids[i];
     classify_block(best.solids[i], corner, out.smooth_angle, out.sliver_width, best.origin, b);
     triangulate_block(best.solids[i], b);
     out.blocks.push_back(std::move(b));
