@@ -330,7 +330,7 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, double smoot
   if (block.concave_edges > 0) block.why += "; " + std::to_string(block.concave_edges) + " concave edges";
 }
 
-/// The block's boundary triangulation (the compound is meshed before this).
+/// The block's boundary triangulation (made for its volume, by volume_of).
 void triangulate_block(const TopoDS_Solid& solid, Block& block) {
   for (TopExp_Explorer f(solid, TopAbs_FACE); f.More(); f.Next()) {
     const TopoDS_Face& face = TopoDS::Face(f.Current());
@@ -681,12 +681,8 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
   out.sliver_width = params.sliver_width * boundary.diagonal;
   out.volume_error = best_err;
 
+  // Every region was triangulated at kDeflection for its volume (volume_of, in the split).
   auto impl = std::make_shared<BlockShapesImpl>();
-  BRep_Builder builder;
-  TopoDS_Compound compound;
-  builder.MakeCompound(compound);
-  for (const auto& s : best.solids) builder.Add(compound, s);
-  BRepMesh_IncrementalMesh(compound, kDeflection * boundary.diagonal, false, 0.5, false);
   const double corner = params.corner_angle_deg * std::numbers::pi / 180;
   for (size_t i = 0; i < best.solids.size(); ++i) {
     Block b;
