@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "decompose/axis_cuts.h"
 #include "io/fields_io.h"
 #include "io/medial_io.h"
 #include "io/network_io.h"
@@ -59,17 +60,24 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
   const auto& m = run.medial;
   if (!m.degeneracies.empty()) {
     std::string faces;
-    for (const auto& d : m.degeneracies) faces += (faces.empty() ? "" : ", ") + std::to_string(d.face.value);
-    throw StageError("medial", "degenerate medial object: balls touch face " + faces +
-                                   " along a curve or patch (finite contact, e.g. a cylinder axis, a sphere centre "
-                                   "or a torus circle); such medial objects are not supported yet");
+    nlohmann::json ids = nlohmann::json::array();
+    for (const auto& d : m.degeneracies) {
+      faces += (faces.empty() ? "" : ", ") + std::to_string(d.face.value);
+      ids.push_back(d.face.value);
+    }
+    if (!options.keep_degenerate)
+      throw StageError("medial", "degenerate medial object: balls touch face " + faces +
+                                     " along a curve or patch (finite contact, e.g. a cylinder axis, a sphere "
+                                     "centre or a torus circle); the direction fields cannot be built on it (`run` "
+                                     "meshes solids degenerate only at cylinders by an O-grid)");
+    r["medial"]["degenerate_faces"] = ids;
   }
   Stopwatch t_check;
   ctx.report("check", 0);
   const medial::MedialCheck check = medial::check_medial(m, exact, b.diagonal, options.check_stride);
   int remeshed = 0;
   for (const auto& s : m.surfaces) remeshed += s.remeshed;
-  r["medial"] = {{"surfaces", m.surfaces.size()},
+  r["medial"].update({{"surfaces", m.surfaces.size()},
                  {"remeshed_surfaces", remeshed},
                  {"edges", m.edges.size()},
                  {"vertices", m.vertices.size()},
@@ -78,7 +86,7 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
                  {"spacing", m.spacing},
                  {"max_radius_error", check.max_radius_error},
                  {"max_touch_length_error", check.max_touch_length_error},
-                 {"checked_points", check.checked}};
+                 {"checked_points", check.checked}});
   if (check.worst_point >= 0) {
     const auto& wp = m.points[check.worst_point];
     r["medial"]["worst_point"] = {{"position", {wp.position.x(), wp.position.y(), wp.position.z()}},
@@ -117,8 +125,12 @@ nlohmann::json medial_command(const std::string& input, const std::string& outdi
 }
 
 FieldsRun run_fields(const std::string& input, const FieldsOptions& options, const Context& ctx) {
+  return run_fields(run_medial(input, options.medial, ctx), options, ctx);
+}
+
+FieldsRun run_fields(MedialRun medial, const FieldsOptions& options, const Context& ctx) {
   FieldsRun run;
-  run.medial = run_medial(input, options.medial, ctx);
+  run.medial = std::move(medial);
   const auto& mo = run.medial.medial;
   const auto& b = run.medial.boundary;
   nlohmann::json& r = run.report();
@@ -184,8 +196,12 @@ nlohmann::json fields_command(const std::string& input, const std::string& outdi
 }
 
 NetworkRun run_network(const std::string& input, const NetworkOptions& options, const Context& ctx) {
+  return run_network(run_fields(input, options.fields, ctx), options, ctx);
+}
+
+NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Context& ctx) {
   NetworkRun run;
-  run.fields = run_fields(input, options.fields, ctx);
+  run.fields = std::move(fields);
   const auto& mo = run.fields.medial.medial;
   const auto& b = run.fields.medial.boundary;
   nlohmann::json& r = run.report();
@@ -254,14 +270,31 @@ nlohmann::json network_command(const std::string& input, const std::string& outd
 
 PipelineRun run_pipeline(const std::string& input, const RunOptions& options, const Context& ctx) {
   PipelineRun run;
-  run.network = run_network(input, options.network, ctx);
+  MedialOptions medial_options = options.network.fields.medial;
+  medial_options.keep_degenerate = true;
+  MedialRun first = run_medial(input, medial_options, ctx);
+  geometry::FaceSet cuts;
+  if (first.medial.degeneracies.empty()) {
+    run.network = run_network(run_fields(std::move(first), options.network.fields, ctx), options.network, ctx);
+    cuts = run.network.partition_faces;
+  } else {
+    // Balls touching a cylinder along circles: its axis is part of the medial object, where
+    // touching vectors fix no frame. The block structure is the O-grid the fields would give.
+    std::vector<FaceId> faces;
+    for (const auto& d : first.medial.degeneracies) faces.push_back(d.face);
+    cuts = decompose::axis_ogrid_cuts(first.solid, first.boundary, faces);
+    ctx.info("medial object degenerate at cylinders: O-grid around their axes instead of stages 3-6 (" +
+             std::to_string(cuts.size()) + " cut faces)");
+    run.medial_route = false;
+    run.network.fields.medial = std::move(first);
+  }
   const auto& medial = run.network.fields.medial;
   nlohmann::json& r = run.report();
+  r["route"] = run.medial_route ? "medial" : "axis O-grid";
   try {
     Stopwatch t_dec;
     ctx.report("decompose", 0);
-    run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, run.network.partition_faces,
-                                            options.decompose, ctx);
+    run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
     r["time"]["decompose_s"] = t_dec.seconds();
     const auto& d = run.blocks;
     nlohmann::json why = nlohmann::json::object();
@@ -344,9 +377,11 @@ nlohmann::json run_command(const std::string& input, const std::string& outdir, 
   const auto& f = run.network.fields;
   write_output(outdir, run.report(), ctx, [&](const std::filesystem::path& dir) {
     io::write_medial_files(dir, f.medial.boundary, f.medial.medial);
-    io::write_fields_files(dir, f.medial.medial, f.frames, f.crossfield, f.singularities);
-    io::write_network_files(dir, f.singularities, run.network.network, run.network.partition);
-    run.network.partition_faces.write_brep(dir / "partition_surfaces.brep");
+    if (run.medial_route) {
+      io::write_fields_files(dir, f.medial.medial, f.frames, f.crossfield, f.singularities);
+      io::write_network_files(dir, f.singularities, run.network.network, run.network.partition);
+      run.network.partition_faces.write_brep(dir / "partition_surfaces.brep");
+    }
     if (!run.blocks.blocks.empty()) io::write_block_files(dir, run.blocks);
     if (run.mesh) {
       io::write_vtu(dir / "mesh.vtu", io::hex_mesh_grid(run.mesh->mesh));

@@ -24,6 +24,9 @@ struct MedialOptions {
   medial::MedialParams medial;
   /// Check every n-th medial point against BRepExtrema for medial.max_radius_error (1 = all).
   int check_stride = 1;
+  /// Return a medial object that is degenerate somewhere (`medial.degeneracies` set) instead of
+  /// throwing: for `run`, which meshes such solids another way.
+  bool keep_degenerate = false;
 };
 
 /// Everything stage 1–2 produced, for callers (tests, later stages) that want the data.
@@ -34,7 +37,8 @@ struct MedialRun {
   nlohmann::json report;
 };
 
-/// \brief Stages 1–2 on `input`. Throws InputError / StageError.
+/// \brief Stages 1–2 on `input`. Throws InputError / StageError (also for a degenerate medial
+/// object, unless `options.keep_degenerate`).
 MedialRun run_medial(const std::string& input, const MedialOptions& options, const Context& ctx);
 
 /// \brief Stages 1–2, then writes the VTK files and report.json into `outdir` (whole or not at all).
@@ -58,6 +62,8 @@ struct FieldsOptions {
 
 /// \brief Stages 1–4 on `input`: medial object, frames, cross fields, singularity lines.
 FieldsRun run_fields(const std::string& input, const FieldsOptions& options, const Context& ctx);
+/// \brief Stages 3–4 on the result of stages 1–2.
+FieldsRun run_fields(MedialRun medial, const FieldsOptions& options, const Context& ctx);
 
 /// \brief Stages 1–4, then writes the stage 1–2 files, the field files and report.json.
 nlohmann::json fields_command(const std::string& input, const std::string& outdir, const FieldsOptions& options,
@@ -82,6 +88,8 @@ struct NetworkOptions {
 
 /// \brief Stages 1–6: up to the line network, boundary lines and partition surfaces.
 NetworkRun run_network(const std::string& input, const NetworkOptions& options, const Context& ctx);
+/// \brief Stages 5–6 on the result of stages 1–4.
+NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Context& ctx);
 
 /// \brief Stages 1–6, then writes every stage's files and report.json.
 nlohmann::json network_command(const std::string& input, const std::string& outdir, const NetworkOptions& options,
@@ -94,6 +102,10 @@ struct PipelineRun {
   std::optional<hexmesh::BlockMesh> mesh;  ///< empty when stage 7 stopped
   hexmesh::MeshQuality quality;
   std::string failure;  ///< why stage 7 stopped ("stage: message"); empty when it did not
+  /// False when the medial object was degenerate at cylinders: stages 3–6 were skipped and the
+  /// solid cut by an O-grid around their axes (decompose/axis_cuts.h); `network` then holds
+  /// only stages 1–2.
+  bool medial_route = true;
   nlohmann::json& report() { return network.report(); }
 };
 

@@ -83,11 +83,10 @@ void BlockShapes::write_step(const std::filesystem::path& path) const {
     throw std::runtime_error("cannot write " + path.string());
 }
 
-namespace {
+bool bounds(const TopoDS_Shape& edge) {
+  return edge.Orientation() == TopAbs_FORWARD || edge.Orientation() == TopAbs_REVERSED;
+}
 
-Vec3 to_vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
-
-/// Unit tangent of `edge` as it runs in its orientation, at its start (at_end = false) or end.
 gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end) {
   BRepAdaptor_Curve c(edge);
   const bool reversed = edge.Orientation() == TopAbs_REVERSED;
@@ -102,14 +101,6 @@ gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end) {
   return len > 0 ? d / len : d;
 }
 
-/// Whether the edge bounds its face (not an internal edge left by a cut ending in the face),
-/// or the face its solid.
-bool bounds(const TopoDS_Shape& edge) {
-  return edge.Orientation() == TopAbs_FORWARD || edge.Orientation() == TopAbs_REVERSED;
-}
-
-/// The bounding edges of `wire` in order around `face`, without degenerate ones. The wire
-/// explorer may skip edges of a wire that also holds INTERNAL ones, so those go first.
 std::vector<TopoDS_Edge> ordered_edges(const TopoDS_Wire& wire, const TopoDS_Face& face) {
   BRep_Builder builder;
   TopoDS_Wire bounding;
@@ -121,6 +112,10 @@ std::vector<TopoDS_Edge> ordered_edges(const TopoDS_Wire& wire, const TopoDS_Fac
     if (!BRep_Tool::Degenerated(we.Current())) out.push_back(we.Current());
   return out;
 }
+
+namespace {
+
+Vec3 to_vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
 
 /// Corners, curves and holes of one face.
 BlockFace classify_face(const TopoDS_Face& face, double corner_angle) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numbers>
 
 #include "core/error.h"
 #include "test_support.h"
@@ -49,7 +50,9 @@ std::vector<Case> meshed_cases() {
           {"builtin:plate_holes:holes=1", 0.68, 0.94},
           {test::model_path("hexme/s01o_cube.step"), 0.3, 0},
           {test::model_path("hexme/s02o_prism.step"), 0.3, 0},
-          {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0}};
+          {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0},
+          {test::model_path("hexme/s11o_cube_cyl.step"), 0.3, 0},
+          {test::model_path("hexme/s15o_cylinder.step"), 0.3, 0}};
 }
 
 }  // namespace
@@ -117,19 +120,65 @@ TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   }
 }
 
-// HexMe s11o (a cube with a cylinder boss): the boss's axis is a degenerate medial object
-// (balls touching the cylinder along circles), which stage 2 refuses by name: the pipeline
-// stops there with that reason, before any block is made.
-TEST(HexMeshKnownGaps, DegenerateMedialObjectStopsAtStageTwo) {
+// A medial object degenerate at something other than a cylinder (HexMe s17o, a sphere: every
+// ball touches it along a circle or at its centre along the whole sphere) stops at stage 2,
+// naming the face and the kind of surface, before any block is made.
+TEST(HexMeshKnownGaps, DegenerateMedialObjectOtherThanACylinderStopsAtStageTwo) {
   app::RunOptions opt;
   opt.network.fields.medial.check_stride = 50;
   try {
-    app::run_pipeline(test::model_path("hexme/s11o_cube_cyl.step"), opt, {});
-    ADD_FAILURE() << "s11o went through stage 2";
+    app::run_pipeline(test::model_path("hexme/s17o_sphere.step"), opt, {});
+    ADD_FAILURE() << "s17o went through stage 2";
   } catch (const StageError& e) {
     EXPECT_EQ(e.stage, "medial");
-    EXPECT_NE(std::string(e.what()).find("degenerate medial object"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("degenerate medial object at face 0, a sphere"), std::string::npos)
+        << e.what();
   }
+}
+
+namespace {
+
+// The block volumes of `run`, sorted, against `expected` (sorted here), each to `rel`. The
+// blocks' volumes are of their triangulations, made to 2e-3 of the diagonal: a block on a
+// cylinder of radius r comes out short by about that over r (1.2 % on s11o's boss).
+void expect_block_volumes(const app::PipelineRun& run, std::vector<double> expected, double rel) {
+  std::vector<double> got;
+  for (const auto& b : run.blocks.blocks) got.push_back(b.volume);
+  std::sort(got.begin(), got.end());
+  std::sort(expected.begin(), expected.end());
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], expected[i], rel * expected[i]) << "block " << i;
+}
+
+}  // namespace
+
+// HexMe s11o, a 15³ cube with a boss of radius 5 and height 10 on the middle of its top: the
+// boss's axis is a degenerate medial object, so the pipeline skips the direction fields and
+// cuts an O-grid around it. The blocks are then known: the inner column (a square of half the
+// radius' half-width, so side 5) in the boss and in the cube, four ring sectors in each, and
+// four pieces between the extended cylinder and the cube's sides, split at its vertical edges.
+TEST(HexMeshAxisOGrid, CubeWithBossIsFourteenBlocksOfKnownVolumes) {
+  const auto& run = pipeline_run(test::model_path("hexme/s11o_cube_cyl.step"));
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_FALSE(run.medial_route);
+  EXPECT_TRUE(run.network.network.streamlines.empty()) << "stages 3-6 did not run";
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 14);
+  const double pi = std::numbers::pi, r = 5, side = 5, boss = 10, cube = 15;
+  const double ring = (pi * r * r - side * side) / 4, outer = (cube * cube - pi * r * r) / 4;
+  expect_block_volumes(run, {side * side * boss, side * side * cube, ring * boss, ring * boss, ring * boss,
+                             ring * boss, ring * cube, ring * cube, ring * cube, ring * cube, outer * cube,
+                             outer * cube, outer * cube, outer * cube},
+                       0.02);
+}
+
+// HexMe s15o, a cylinder of radius 10 and length 30: the classic five-block O-grid.
+TEST(HexMeshAxisOGrid, CylinderIsTheFiveBlockOGrid) {
+  const auto& run = pipeline_run(test::model_path("hexme/s15o_cylinder.step"));
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_FALSE(run.medial_route);
+  const double pi = std::numbers::pi, r = 10, side = 10, h = 30;
+  const double ring = (pi * r * r - side * side) / 4 * h;
+  expect_block_volumes(run, {side * side * h, ring, ring, ring, ring}, 0.02);
 }
 
 // The long triangular prism's three blocks have 60° and 120° corners, which transfinite
