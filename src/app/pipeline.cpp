@@ -12,6 +12,7 @@
 #include "io/medial_io.h"
 #include "io/network_io.h"
 #include "io/hex_io.h"
+#include "hexmesh/sweep_mesher.h"
 #include "io/output_dir.h"
 #include "medial/validate.h"
 
@@ -268,6 +269,29 @@ nlohmann::json network_command(const std::string& input, const std::string& outd
   return run.report();
 }
 
+namespace {
+
+nlohmann::json blocks_report(const decompose::Decomposition& d) {
+  nlohmann::json why = nlohmann::json::object();
+  for (const auto& b : d.blocks)
+    if (b.kind == decompose::BlockKind::Other) why[std::to_string(b.id.value)] = b.why;
+  return {{"count", d.blocks.size()},
+          {"mappable", d.count(decompose::BlockKind::Mappable)},
+          {"swept", d.count(decompose::BlockKind::Swept)},
+          {"other", d.count(decompose::BlockKind::Other)},
+          {"other_reasons", why},
+          {"cut_faces", d.tool_faces},
+          {"cut_planes", d.cut_planes},
+          {"hole_cuts", d.hole_cuts},
+          {"internal_faces", d.internal_faces},
+          {"slivers", d.slivers},
+          {"invalid", d.invalid_blocks},
+          {"volume_error", d.volume_error},
+          {"fuzzy", d.fuzzy}};
+}
+
+}  // namespace
+
 PipelineRun run_pipeline(const std::string& input, const RunOptions& options, const Context& ctx) {
   PipelineRun run;
   MedialOptions medial_options = options.network.fields.medial;
@@ -292,41 +316,49 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
   nlohmann::json& r = run.report();
   r["route"] = run.medial_route ? "medial" : "axis O-grid";
   try {
-    Stopwatch t_dec;
-    ctx.report("decompose", 0);
-    run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
-    r["time"]["decompose_s"] = t_dec.seconds();
-    const auto& d = run.blocks;
-    nlohmann::json why = nlohmann::json::object();
-    for (const auto& b : d.blocks)
-      if (b.kind == decompose::BlockKind::Other) why[std::to_string(b.id.value)] = b.why;
-    r["blocks"] = {{"count", d.blocks.size()},
-                   {"mappable", d.count(decompose::BlockKind::Mappable)},
-                   {"swept", d.count(decompose::BlockKind::Swept)},
-                   {"other", d.count(decompose::BlockKind::Other)},
-                   {"other_reasons", why},
-                   {"cut_faces", d.tool_faces},
-                   {"cut_planes", d.cut_planes},
-                   {"hole_cuts", d.hole_cuts},
-                   {"internal_faces", d.internal_faces},
-                   {"slivers", d.slivers},
-                   {"invalid", d.invalid_blocks},
-                   {"volume_error", d.volume_error},
-                   {"fuzzy", d.fuzzy}};
-
-    if (!d.problem.empty()) throw StageError("decompose", d.problem);
-    // Regions that are neither mappable nor swept are the decomposition's failure, not the
-    // mesher's: it names the first and how many there are.
-    if (const int other = d.count(decompose::BlockKind::Other); other > 0) {
-      const auto& b = *std::find_if(d.blocks.begin(), d.blocks.end(),
-                                    [](const decompose::Block& x) { return x.kind == decompose::BlockKind::Other; });
-      throw StageError("decompose", "region " + std::to_string(b.id.value) + " is not a block (" + b.why + "); " +
-                                        std::to_string(other) + " of " + std::to_string(d.blocks.size()) +
-                                        " regions are neither mappable nor swept");
+    try {
+      Stopwatch t_dec;
+      ctx.report("decompose", 0);
+      run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
+      r["time"]["decompose_s"] = t_dec.seconds();
+      const auto& d = run.blocks;
+      r["blocks"] = blocks_report(d);
+      if (!d.problem.empty()) throw StageError("decompose", d.problem);
+      // Regions that are neither mappable nor swept are the decomposition's failure, not the
+      // mesher's: it names the first and how many there are.
+      if (const int other = d.count(decompose::BlockKind::Other); other > 0) {
+        const auto& b = *std::find_if(d.blocks.begin(), d.blocks.end(),
+                                      [](const decompose::Block& x) { return x.kind == decompose::BlockKind::Other; });
+        throw StageError("decompose", "region " + std::to_string(b.id.value) + " is not a block (" + b.why + "); " +
+                                          std::to_string(other) + " of " + std::to_string(d.blocks.size()) +
+                                          " regions are neither mappable nor swept");
+      }
+      Stopwatch t_mesh;
+      run.mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
+      r["time"]["hexmesh_s"] = t_mesh.seconds();
+    } catch (const StageError& e) {
+      // A 2.5D part whose decomposition failed, or whose blocks the block mesher cannot mesh
+      // (swept ones), is still a stack of prisms: the sweep route.
+      if ((e.stage != "decompose" && e.stage != "hexmesh") || !options.sweep_fallback) throw;
+      Stopwatch t_sweep;
+      ctx.report("sweep", 0);
+      std::string why_not;
+      auto swept = hexmesh::sweep_mesh(medial.solid, medial.boundary, options.mesh, why_not, ctx);
+      if (!swept) {
+        r["sweep"] = {{"why_not", why_not}};
+        throw;
+      }
+      ctx.info(std::string("the decomposition failed (") + e.what() + "); swept instead");
+      r["time"]["sweep_s"] = t_sweep.seconds();
+      r["route"] = std::string(run.medial_route ? "medial" : "axis O-grid") + ", then sweep";
+      r["sweep"] = {{"because", e.what()},
+                    {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},
+                    {"levels", swept->levels},
+                    {"cells", swept->cells}};
+      run.blocks = std::move(swept->blocks);
+      run.mesh = std::move(swept->mesh);
+      r["blocks"] = blocks_report(run.blocks);
     }
-    Stopwatch t_mesh;
-    run.mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
-    r["time"]["hexmesh_s"] = t_mesh.seconds();
     Stopwatch t_quality;
     ctx.report("quality", 0);
     geometry::ExactGeometry exact(medial.solid, medial.boundary);

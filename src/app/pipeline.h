@@ -113,6 +113,9 @@ struct RunOptions {
   NetworkOptions network;
   decompose::DecomposeParams decompose;
   hexmesh::HexMeshParams mesh;
+  /// When the decomposition fails on a 2.5D part, mesh it by the sweep route instead
+  /// (hexmesh/sweep_mesher.h).
+  bool sweep_fallback = true;
 };
 
 /// \brief Stages 1–7. A failure in stage 7 (a region that is not a block, a block Gmsh cannot

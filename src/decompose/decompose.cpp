@@ -294,22 +294,25 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, double smoot
     if (ia >= 0 && ib >= 0) adjacent[ia][ib] = adjacent[ib][ia] = true;
     block.concave_edges += is_concave(e, a, b) || is_concave(e, b, a);
   }
-  for (int i = 0; i < nf; ++i)
-    if (block.faces[i].holes > 0) {
-      block.why = "face " + std::to_string(i) + " has a hole";
+  int holed = -1;  // a face with a hole: not a logical cube, but may be a sweep's source
+  for (int i = 0; i < nf && holed < 0; ++i)
+    if (block.faces[i].holes > 0) holed = i;
+  auto four = [&](int i) { return block.faces[i].corners == 4 && block.faces[i].holes == 0; };
+  CubeTopology cube;
+  if (holed < 0) {
+    cube = cube_topology(solid, smooth_angle, sliver_width, origin);
+    block.logical_faces = cube.logical_faces;
+    if (cube.ok) {
+      block.kind = BlockKind::Mappable;
       return;
     }
-  auto four = [&](int i) { return block.faces[i].corners == 4; };
-  const CubeTopology cube = cube_topology(solid, smooth_angle, sliver_width, origin);
-  block.logical_faces = cube.logical_faces;
-  if (cube.ok) {
-    block.kind = BlockKind::Mappable;
-    return;
   }
   for (int s = 0; s < nf; ++s)
     for (int t = s + 1; t < nf; ++t) {
-      if (adjacent[s][t] || block.faces[s].corners != block.faces[t].corners) continue;
-      bool ok = nf == block.faces[s].corners + 2;
+      // One four-sided side face per edge of the source (edges meeting smoothly, without a
+      // corner between them, still have a side face each).
+      if (adjacent[s][t] || block.faces[s].curves != block.faces[t].curves) continue;
+      bool ok = nf == block.faces[s].curves + 2;
       for (int k = 0; ok && k < nf; ++k)
         if (k != s && k != t) ok = four(k) && adjacent[k][s] && adjacent[k][t];
       if (ok) {
@@ -317,6 +320,10 @@ void classify_block(const TopoDS_Solid& solid, double corner_angle, double smoot
         return;
       }
     }
+  if (holed >= 0) {
+    block.why = "face " + std::to_string(holed) + " has a hole";
+    return;
+  }
   int worst = 0;
   for (int i = 0; i < nf; ++i)
     if (std::abs(block.faces[i].corners - 4) > std::abs(block.faces[worst].corners - 4)) worst = i;
@@ -712,6 +719,26 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
     throw StageError("decompose", std::string("OpenCASCADE failed: ") +
                                       (what && *what ? what : e.DynamicType()->Name()));
   }
+}
+
+Decomposition make_decomposition(const std::vector<TopoDS_Solid>& regions, double diagonal,
+                                 const DecomposeParams& params) {
+  Decomposition out;
+  out.smooth_angle = params.smooth_angle_deg * std::numbers::pi / 180;
+  out.sliver_width = params.sliver_width * diagonal;
+  const double corner = params.corner_angle_deg * std::numbers::pi / 180;
+  auto impl = std::make_shared<BlockShapesImpl>();
+  for (size_t i = 0; i < regions.size(); ++i) {
+    Block b;
+    b.id = BlockId(static_cast<int>(i));
+    b.volume = volume_of(regions[i], kDeflection * diagonal, &b.centroid);
+    classify_block(regions[i], corner, out.smooth_angle, out.sliver_width, impl->origin, b);
+    triangulate_block(regions[i], b);
+    out.blocks.push_back(std::move(b));
+  }
+  impl->solids = regions;
+  out.shapes = BlockShapes(std::move(impl));
+  return out;
 }
 
 }  // namespace mhx::decompose

@@ -32,4 +32,9 @@ gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end);
 /// explorer may skip edges of a wire that also holds INTERNAL ones, so those go first.
 std::vector<TopoDS_Edge> ordered_edges(const TopoDS_Wire& wire, const TopoDS_Face& face);
 
+/// Blocks from regions already cut (each one block, in this order): their volumes, kinds and
+/// triangulations, as decompose_solid gives them. No faces come from cuts (`origin` is empty).
+Decomposition make_decomposition(const std::vector<TopoDS_Solid>& regions, double diagonal,
+                                 const DecomposeParams& params);
+
 }  // namespace mhx::decompose

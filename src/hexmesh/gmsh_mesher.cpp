@@ -22,31 +22,11 @@
 #include "core/error.h"
 #include "decompose/occ_blocks.h"
 #include "hexmesh/block_mesher.h"
+#include "hexmesh/gmsh_session.h"
 
 namespace mhx::hexmesh {
 
 namespace {
-
-/// Gmsh's global state for the lifetime of one meshing call.
-struct GmshSession {
-  GmshSession() {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::model::add("medialhex");
-  }
-  ~GmshSession() { gmsh::finalize(); }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
-};
-
-std::string last_gmsh_error() {
-  std::string e;
-  try {
-    gmsh::logger::getLastError(e);
-  } catch (...) {
-  }
-  return e.empty() ? "Gmsh failed" : e;
-}
 
 struct UnionFind {
   std::vector<int> parent;

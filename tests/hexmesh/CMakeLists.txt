@@ -1,6 +1,6 @@
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
-add_executable(test_hexmesh test_quality.cpp test_hexmesh.cpp)
+add_executable(test_hexmesh test_quality.cpp test_hexmesh.cpp test_sweep.cpp)
 target_link_libraries(test_hexmesh PRIVATE mhx_app ${GMSH_LIBRARY} GTest::gtest_main)
 target_include_directories(test_hexmesh PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(test_hexmesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})

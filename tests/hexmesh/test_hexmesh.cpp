@@ -48,9 +48,11 @@ std::vector<Case> meshed_cases() {
           {"builtin:block_hole", 0.68, 0.94},
           {"builtin:plate_holes", 0.68, 0.94},
           {"builtin:plate_holes:holes=1", 0.68, 0.94},
+          {"builtin:flip_prism", 0.3, 0},
           {test::model_path("hexme/s01o_cube.step"), 0.3, 0},
           {test::model_path("hexme/s02o_prism.step"), 0.3, 0},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0},
+          {test::model_path("hexme/s07o_notch.step"), 0.3, 0},
           {test::model_path("hexme/s11o_cube_cyl.step"), 0.3, 0},
           {test::model_path("hexme/s15o_cylinder.step"), 0.3, 0}};
 }
@@ -109,8 +111,7 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
 // move it to the list above.
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
-      {"builtin:flip_prism", "decompose: region 0 is not a block"},
-      {test::model_path("hexme/s07o_notch.step"), "decompose: no fuzzy value gave a usable split"}};
+      {test::model_path("hexme/s04o_tetrahedron.step"), "decompose: region 0 is not a block"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
@@ -179,6 +180,39 @@ TEST(HexMeshAxisOGrid, CylinderIsTheFiveBlockOGrid) {
   const double pi = std::numbers::pi, r = 10, side = 10, h = 30;
   const double ring = (pi * r * r - side * side) / 4 * h;
   expect_block_volumes(run, {side * side * h, ring, ring, ring, ring}, 0.02);
+}
+
+// HexMe s07o (a cube with a quarter-round notch along part of an edge): the medial route's
+// partition surfaces do not close its cells yet, so the split is refused; the cube is a 2.5D
+// part, and the sweep route meshes it, keeping why the first route failed in the report.
+TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
+  const auto& run = pipeline_run(test::model_path("hexme/s07o_notch.step"));
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  const auto& r = run.network.fields.medial.report;
+  EXPECT_EQ(r.at("route"), "medial, then sweep");
+  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("decompose: ", 0), 0u);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Swept), 3);
+  EXPECT_EQ(r.at("blocks").at("swept"), 3);
+}
+
+// The flip prism: its Type-1 line's partition surfaces end inside the solid, so the medial
+// route's regions are not blocks; it is one sweep between its end triangles.
+TEST(HexMeshSweepRoute, FlipPrismIsSweptAfterTheMedialRouteFails) {
+  const auto& run = pipeline_run("builtin:flip_prism");
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  const auto& r = run.network.fields.medial.report;
+  EXPECT_EQ(r.at("route"), "medial, then sweep");
+  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("decompose: ", 0), 0u);
+  EXPECT_EQ(r.at("sweep").at("cells"), 1);
+}
+
+// A model that is no sweep keeps the medial route's reason, and says why it was not swept.
+TEST(HexMeshSweepRoute, TetrahedronIsNotSweptEither) {
+  const auto& run = pipeline_run(test::model_path("hexme/s04o_tetrahedron.step"));
+  EXPECT_FALSE(run.failure.empty());
+  const auto& r = run.network.fields.medial.report;
+  ASSERT_TRUE(r.contains("sweep"));
+  EXPECT_NE(r.at("sweep").at("why_not").get<std::string>().find("nor is it one sweep"), std::string::npos);
 }
 
 // The long triangular prism's three blocks have 60° and 120° corners, which transfinite
