@@ -156,11 +156,8 @@ geometry::FaceSet axis_ogrid_cuts(const geometry::Solid& solid, const geometry::
     impl->ids.push_back(static_cast<int>(impl->ids.size()));
   };
   const double pad = 0.05 * boundary.diagonal;
-  for (const auto& axis : axes) {
-    const gp_Dir d = axis.cylinder.Axis().Direction();
-    const gp_Pnt o = axis.cylinder.Location();
-    const double r = axis.cylinder.Radius();
-    // The solid's extent along the axis, from its bounding box.
+  // The solid's extent along an axis from `o`, from its bounding box (padded).
+  auto extent = [&](const gp_Pnt& o, const gp_Dir& d) {
     double t0 = 1e300, t1 = -1e300;
     for (int c = 0; c < 8; ++c) {
       const gp_Pnt q(c & 1 ? x1 : x0, c & 2 ? y1 : y0, c & 4 ? z1 : z0);
@@ -168,16 +165,35 @@ geometry::FaceSet axis_ogrid_cuts(const geometry::Solid& solid, const geometry::
       t0 = std::min(t0, t);
       t1 = std::max(t1, t);
     }
-    t0 -= pad;
-    t1 += pad;
-    // Directions of the column's corners: to the corners of the face the cylinder stands on,
-    // or at right angles from the cylinder's x direction (through its seam).
-    auto dirs = rim_face_corners(axis, shape, params.corner_angle_deg * std::numbers::pi / 180);
-    const bool to_corners = !dirs.empty();
-    if (!to_corners) {
-      const gp_Ax1 ax = axis.cylinder.Axis();
+    return std::pair{t0 - pad, t1 + pad};
+  };
+  // Coaxial cylinders (a stepped shaft, a boss on a boss) share one column and its half-planes,
+  // sized by the smallest; each is extended on its own.
+  std::sort(axes.begin(), axes.end(),
+            [](const Axis& a, const Axis& b) { return a.cylinder.Radius() < b.cylinder.Radius(); });
+  std::vector<bool> done(axes.size(), false);
+  for (size_t i = 0; i < axes.size(); ++i) {
+    if (done[i]) continue;
+    std::vector<const Axis*> group;
+    for (size_t j = i; j < axes.size(); ++j)
+      if (!done[j] && axes[j].cylinder.Axis().IsCoaxial(axes[i].cylinder.Axis(), 1e-6, tol)) {
+        done[j] = true;
+        group.push_back(&axes[j]);
+      }
+    const Axis& ref = *group.front();
+    const gp_Dir d = ref.cylinder.Axis().Direction();
+    const gp_Pnt o = ref.cylinder.Location();
+    const double r = ref.cylinder.Radius();
+    const auto [t0, t1] = extent(o, d);
+    // Directions of the column's corners: to the corners of a face one of them stands on, or
+    // at right angles from the smallest one's x direction (through its seam).
+    std::vector<std::pair<gp_Dir, double>> dirs;
+    for (const Axis* a : group)
+      if (dirs.empty()) dirs = rim_face_corners(*a, shape, params.corner_angle_deg * std::numbers::pi / 180);
+    if (dirs.empty()) {
+      const gp_Ax1 ax = ref.cylinder.Axis();
       for (int k = 0; k < 4; ++k)
-        dirs.emplace_back(axis.cylinder.Position().XDirection().Rotated(ax, k * std::numbers::pi / 2),
+        dirs.emplace_back(ref.cylinder.Position().XDirection().Rotated(ax, k * std::numbers::pi / 2),
                           2 * boundary.diagonal);
     }
     std::vector<gp_Pnt> q;
@@ -186,11 +202,14 @@ geometry::FaceSet axis_ogrid_cuts(const geometry::Solid& solid, const geometry::
       add(axial_rectangle(q[k], q[(k + 1) % q.size()], d, t0, t1));
       add(axial_rectangle(q[k], o.Translated(gp_Vec(dirs[k].first) * dirs[k].second), d, t0, t1));
     }
-    // The cylinder extended where the solid is not bounded by it.
-    for (const auto& [a, b] : {std::pair{t0, axis.v0}, std::pair{axis.v1, t1}}) {
-      if (b - a <= tol) continue;
-      BRepBuilderAPI_MakeFace mf(axis.cylinder, 0, 2 * std::numbers::pi, a, b);
-      if (mf.IsDone()) add(mf.Face());
+    // Each cylinder extended where the solid is not bounded by it.
+    for (const Axis* a : group) {
+      const auto [s0, s1] = extent(a->cylinder.Location(), a->cylinder.Axis().Direction());
+      for (const auto& [lo, hi] : {std::pair{s0, a->v0}, std::pair{a->v1, s1}}) {
+        if (hi - lo <= tol) continue;
+        BRepBuilderAPI_MakeFace mf(a->cylinder, 0, 2 * std::numbers::pi, lo, hi);
+        if (mf.IsDone()) add(mf.Face());
+      }
     }
   }
   return geometry::FaceSet(std::move(impl));

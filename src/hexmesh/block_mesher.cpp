@@ -121,6 +121,29 @@ double chain_length(const Chain& chain) {
   return total;
 }
 
+/// How far the chain's tangent turns along it, radians (arcs exactly, other curves sampled).
+double chain_turning(const Chain& chain) {
+  double total = 0;
+  for (const auto& e : chain.edges) {
+    BRepAdaptor_Curve c(e);
+    if (c.GetType() == GeomAbs_Line) continue;
+    if (c.GetType() == GeomAbs_Circle) {
+      total += std::abs(c.LastParameter() - c.FirstParameter());
+      continue;
+    }
+    constexpr int kSamples = 32;
+    gp_Vec prev;
+    for (int i = 0; i < kSamples; ++i) {
+      const double t0 = c.FirstParameter() + (c.LastParameter() - c.FirstParameter()) * i / kSamples;
+      const double t1 = c.FirstParameter() + (c.LastParameter() - c.FirstParameter()) * (i + 1) / kSamples;
+      const gp_Vec v(c.Value(t0), c.Value(t1));
+      if (i > 0 && v.Magnitude() > 0 && prev.Magnitude() > 0) total += prev.Angle(v);
+      prev = v;
+    }
+  }
+  return total;
+}
+
 struct UnionFind {
   std::vector<int> parent;
   int add() {
@@ -148,7 +171,7 @@ struct SideNodes {
 
 class StructuredMesher {
  public:
-  StructuredMesher(const decompose::Decomposition& d, double h) : d_(d), h_(h) {}
+  StructuredMesher(const decompose::Decomposition& d, double h, double max_turn) : d_(d), h_(h), max_turn_(max_turn) {}
 
   BlockMesh run(const Context& ctx) {
     const auto& solids = d_.shapes.impl().solids;
@@ -164,13 +187,21 @@ class StructuredMesher {
       for (int axis = 0; axis < 3; ++axis)
         for (int k = 1; k < 4; ++k) classes_.unite(block_chains_[b][4 * axis], block_chains_[b][4 * axis + k]);
     }
+    // A class's count: its longest chain over the size, and enough that no interval of its
+    // most curved chain turns by more than max_turn.
     std::map<int, double> class_length;
+    std::map<int, int> class_min;
     for (size_t c = 0; c < chains_.size(); ++c) {
-      double& l = class_length[classes_.find(static_cast<int>(c))];
+      const int k = classes_.find(static_cast<int>(c));
+      double& l = class_length[k];
       l = std::max(l, chain_length(chains_[c]));
+      int& m = class_min[k];
+      m = std::max(m, static_cast<int>(std::ceil(chain_turning(chains_[c]) / max_turn_ - 1e-9)));
     }
-    for (size_t c = 0; c < chains_.size(); ++c)
-      intervals_.push_back(std::max(1, static_cast<int>(std::lround(class_length[classes_.find(static_cast<int>(c))] / h_))));
+    for (size_t c = 0; c < chains_.size(); ++c) {
+      const int k = classes_.find(static_cast<int>(c));
+      intervals_.push_back(std::max({1, class_min[k], static_cast<int>(std::lround(class_length[k] / h_))}));
+    }
     out_.curve_classes = static_cast<int>(class_length.size());
     out_.curves = static_cast<int>(chains_.size());
     out_.size = h_;
@@ -364,6 +395,7 @@ class StructuredMesher {
   std::map<std::vector<int>, int> chain_ids_;
   std::vector<Chain> chains_;
   UnionFind classes_;
+  double max_turn_ = 0;
   std::vector<int> intervals_;
   std::map<int, ChainNodes> chain_nodes_;
   std::map<std::array<int, 4>, SideNodes> sides_;
@@ -374,14 +406,15 @@ class StructuredMesher {
 
 }  // namespace
 
-BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, const Context& ctx) {
+BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn,
+                                 const Context& ctx) {
   for (const auto& b : blocks.blocks)
     if (b.kind != decompose::BlockKind::Mappable)
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +
                                       (b.why.empty() ? "" : " (" + b.why + ")") + ": only mappable blocks are meshed");
   ctx.report("hexmesh", 0);
   try {
-    return StructuredMesher(blocks, h).run(ctx);
+    return StructuredMesher(blocks, h, max_turn).run(ctx);
   } catch (const Standard_Failure& e) {
     const char* what = e.GetMessageString();
     throw StageError("hexmesh", std::string("OpenCASCADE failed: ") + (what && *what ? what : e.DynamicType()->Name()));

@@ -10,6 +10,7 @@ namespace mhx::hexmesh {
 
 /// \brief Meshes every block (all must be mappable) with target size `h`. `msh` is left empty.
 /// Throws StageError("hexmesh", …) naming the block that cannot be meshed.
-BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, const Context& ctx = {});
+BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn,
+                                 const Context& ctx = {});
 
 }  // namespace mhx::hexmesh

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <cstdlib>
@@ -222,7 +223,8 @@ BlockMesh mesh_blocks(const decompose::Decomposition& blocks, double diagonal, c
                       const Context& ctx) {
   if (params.mesher == Mesher::Structured) {
     if (params.msh_version != 4.1 && params.msh_version != 2.2) throw InputError("--msh-version must be 4.1 or 2.2");
-    BlockMesh out = mesh_blocks_structured(blocks, params.size > 0 ? params.size : diagonal / 25, ctx);
+    BlockMesh out = mesh_blocks_structured(blocks, params.size > 0 ? params.size : diagonal / 25,
+                                           params.max_turn_deg * std::numbers::pi / 180, ctx);
     out.msh = write_msh(out.mesh, params.msh_version);
     return out;
   }

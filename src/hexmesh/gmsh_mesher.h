@@ -24,6 +24,10 @@ struct HexMeshParams {
   double size = 0;
   /// Version of the .msh file returned: 4.1 or 2.2.
   double msh_version = 4.1;
+  /// Element edges along a curved boundary turn by at most this, degrees: a hex's faces are
+  /// chords of the curve, cutting off θ²/6 of a cylinder's volume (θ in radians), so 7.5°
+  /// keeps that to 0.29 % (10° would be 0.51 %, over the 0.5 % bar).
+  double max_turn_deg = 7.5;
 };
 
 /// \brief The meshed blocks.

@@ -113,8 +113,9 @@ struct QuadMesh {
   std::vector<std::vector<std::array<std::size_t, 4>>> quads;  ///< per cell
 };
 
-/// One all-quad mesh of the cells (which share their common edges) at size h.
-QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h) {
+/// One all-quad mesh of the cells (which share their common edges) at size h, edges along
+/// curves turning by at most max_turn_deg.
+QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h, double max_turn_deg) {
   BRep_Builder builder;
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
@@ -134,7 +135,7 @@ QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h) {
     gmsh::model::occ::synchronize();
     gmsh::option::setNumber("Mesh.MeshSizeMin", h);
     gmsh::option::setNumber("Mesh.MeshSizeMax", h);
-    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 16);  // elements per full turn of an arc
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", std::ceil(360 / max_turn_deg));  // per full turn
     gmsh::option::setNumber("Mesh.Algorithm", 6);  // frontal-Delaunay (8, its quad variant, crashes in 4.8)
     gmsh::option::setNumber("Mesh.RecombineAll", 1);
     gmsh::option::setNumber("Mesh.Smoothing", 10);
@@ -320,7 +321,7 @@ std::optional<SweptSolid> single_sweep(const TopoDS_Shape& shape, const geometry
       if (!ok) continue;
       SweptSolid out;
       const double h = params.size > 0 ? params.size : boundary.diagonal / 25;
-      const QuadMesh qm = quad_mesh({src}, h);
+      const QuadMesh qm = quad_mesh({src}, h, params.max_turn_deg);
       const int n = std::max(1, static_cast<int>(std::lround(length / pairs.size() / h)));
       const Vec3 centre = std::accumulate(pairs.begin(), pairs.end(), Vec3(Vec3::Zero()),
                                           [](const Vec3& s, const auto& q) { return s + q.first; }) /
@@ -408,7 +409,7 @@ std::optional<SweptSolid> sweep_mesh(const geometry::Solid& solid, const geometr
 
   // One quad mesh of the cells, extruded through each block's level interval.
   const double h = params.size > 0 ? params.size : diag / 25;
-  const QuadMesh qm = quad_mesh(cells, h);
+  const QuadMesh qm = quad_mesh(cells, h, params.max_turn_deg);
   std::vector<double> layers = {t0};  // every node level
   std::vector<int> first_layer;       // per level interval, its first index in `layers`
   for (size_t i = 0; i + 1 < levels.size(); ++i) {

@@ -54,7 +54,9 @@ std::vector<Case> meshed_cases() {
           {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0},
           {test::model_path("hexme/s07o_notch.step"), 0.3, 0},
           {test::model_path("hexme/s11o_cube_cyl.step"), 0.3, 0},
-          {test::model_path("hexme/s15o_cylinder.step"), 0.3, 0}};
+          {test::model_path("hexme/s15o_cylinder.step"), 0.3, 0},
+          {test::model_path("extra/box_boss_offcentre.brep"), 0.3, 0},
+          {test::model_path("extra/stepped_shaft.brep"), 0.3, 0}};
 }
 
 }  // namespace
@@ -169,6 +171,22 @@ TEST(HexMeshAxisOGrid, CubeWithBossIsFourteenBlocksOfKnownVolumes) {
   expect_block_volumes(run, {side * side * boss, side * side * cube, ring * boss, ring * boss, ring * boss,
                              ring * boss, ring * cube, ring * cube, ring * cube, ring * cube, outer * cube,
                              outer * cube, outer * cube, outer * cube},
+                       0.02);
+}
+
+// A stepped shaft (radius 5 then 3 on one axis): one column and one set of half-planes for
+// both cylinders, sized by the smaller, so that every block is mappable: the column and four
+// ring sectors in the thin part, the column and two rings of four in the thick one.
+TEST(HexMeshAxisOGrid, SteppedShaftSharesOneColumn) {
+  const auto& run = pipeline_run(test::model_path("extra/stepped_shaft.brep"));
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_FALSE(run.medial_route);
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 14);
+  const double pi = std::numbers::pi, side = 3;  // the column's side: half the smaller radius, twice
+  const double inner = (pi * 9 - side * side) / 4, outer = pi * (25 - 9) / 4;
+  expect_block_volumes(run, {side * side * 8, side * side * 10, inner * 8, inner * 8, inner * 8, inner * 8,
+                             inner * 10, inner * 10, inner * 10, inner * 10, outer * 10, outer * 10, outer * 10,
+                             outer * 10},
                        0.02);
 }
 
