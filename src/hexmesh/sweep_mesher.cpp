@@ -41,6 +41,9 @@ namespace mhx::hexmesh {
 
 namespace {
 
+/// Faces are along or across a direction to this, radians (STEP files carry about 1e-7).
+constexpr double kAngleTol = 1e-6;
+
 /// A direction that every face of `shape` is parallel or perpendicular to (planes whose normal
 /// is along or across it, cylinders whose axis is along it), tried among the planar faces'
 /// normals; its caps (planes across it) in `caps`.
@@ -52,7 +55,7 @@ std::optional<gp_Dir> sweep_direction(const TopoDS_Shape& shape, std::vector<Top
     BRepAdaptor_Surface s(TopoDS::Face(faces(i)));
     if (s.GetType() != GeomAbs_Plane) continue;
     const gp_Dir n = s.Plane().Axis().Direction();
-    if (std::none_of(candidates.begin(), candidates.end(), [&](const gp_Dir& c) { return c.IsParallel(n, 1e-9); }))
+    if (std::none_of(candidates.begin(), candidates.end(), [&](const gp_Dir& c) { return c.IsParallel(n, kAngleTol); }))
       candidates.push_back(n);
   }
   why_not = candidates.empty() ? "it has no planar face" : "";
@@ -64,12 +67,12 @@ std::optional<gp_Dir> sweep_direction(const TopoDS_Shape& shape, std::vector<Top
       BRepAdaptor_Surface s(f);
       if (s.GetType() == GeomAbs_Plane) {
         const gp_Dir n = s.Plane().Axis().Direction();
-        if (n.IsParallel(d, 1e-9))
+        if (n.IsParallel(d, kAngleTol))
           caps.push_back(f);
         else
-          ok = n.IsNormal(d, 1e-9);
+          ok = n.IsNormal(d, kAngleTol);
       } else {
-        ok = s.GetType() == GeomAbs_Cylinder && s.Cylinder().Axis().Direction().IsParallel(d, 1e-9);
+        ok = s.GetType() == GeomAbs_Cylinder && s.Cylinder().Axis().Direction().IsParallel(d, kAngleTol);
       }
       if (!ok && why_not.empty())
         why_not = "face " + std::to_string(i - 1) + " is neither along nor across any planar face's normal";

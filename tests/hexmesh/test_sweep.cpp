@@ -52,14 +52,7 @@ TEST(Sweep, NotchedCubeIsThreePrismsAlongItsNotch) {
   EXPECT_NEAR(v[0], quarter * 0.6, 0.02 * v[0]);        // the notch's quarter disc below 0.1
   EXPECT_NEAR(v[1], (1 - quarter) * 0.4, 0.02 * v[1]);  // the rest above it
   EXPECT_NEAR(v[2], (1 - quarter) * 0.6, 0.02 * v[2]);  // and below it
-  geometry::ExactGeometry exact(s.solid, s.boundary);
-  const auto q = hexmesh::assess_quality(
-      r.mesh.mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); }, 0.25 * r.mesh.size);
-  EXPECT_EQ(q.inverted, 0);
-  EXPECT_EQ(q.nonconformal_faces, 0);
-  EXPECT_LE(std::abs(q.volume - s.boundary.volume) / s.boundary.volume, 0.005);
-  EXPECT_LE(q.max_boundary_distance / s.boundary.diagonal, 1e-3);
-  EXPECT_GE(q.min_scaled_jacobian, 0.3);
+  // (its mesh is checked with the other models' below)
 }
 
 // The flip prism's twisted side is not along any direction, so it is not 2.5D; but its end
@@ -80,8 +73,9 @@ TEST(Sweep, TetrahedronIsNotSweptAndSaysWhy) {
   EXPECT_NE(s.why_not.find("nor is it one sweep"), std::string::npos) << s.why_not;
 }
 
-// Every 2.5D model (and the flip prism, one sweep) swept directly: blocks that are all swept or mappable prisms, whose volumes
-// add up to the solid's, and a conformal all-hex mesh that keeps the volume and the boundary.
+// Every 2.5D model (and the flip prism, one sweep) swept directly: blocks that are all swept
+// or mappable prisms, whose volumes add up to the solid's, and a conformal all-hex mesh that
+// keeps the volume and the boundary.
 class SweepOnModel : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SweepOnModel, PrismsAndAConformalFaithfulMesh) {
