@@ -23,7 +23,7 @@ struct AxisCutParams {
 };
 
 /// \brief Cut faces for an O-grid around every cylindrical face in `faces` (the faces at which
-/// the medial object is degenerate; coaxial faces of the same radius share one O-grid):
+/// the medial object is degenerate; coaxial cylinders share one O-grid, sized by the smallest):
 /// - four planar faces parallel to the axis making the inner column, as long as the solid;
 /// - four half-planes from the column's corners outwards, towards the corners of the planar
 ///   face that the cylinder stands on (the face around its rim) when that face has four, else
