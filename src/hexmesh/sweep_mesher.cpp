@@ -136,9 +136,11 @@ QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h, double max_t
     gmsh::vectorpair imported;
     gmsh::model::occ::importShapesNativePointer(&compound, imported, true);
     gmsh::model::occ::synchronize();
-    gmsh::option::setNumber("Mesh.MeshSizeMin", h);
+    gmsh::option::setNumber("Mesh.MeshSizeMin", h / 8);  // room for the arcs' finer sizes
     gmsh::option::setNumber("Mesh.MeshSizeMax", h);
-    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", std::ceil(360 / max_turn_deg));  // per full turn
+    // Sizes from curvature: this many elements per full turn.
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", std::ceil(360 / max_turn_deg));
+    gmsh::option::setNumber("Mesh.MinimumElementsPerTwoPi", std::ceil(360 / max_turn_deg));
     gmsh::option::setNumber("Mesh.Algorithm", 6);  // frontal-Delaunay (8, its quad variant, crashes in 4.8)
     gmsh::option::setNumber("Mesh.RecombineAll", 1);
     gmsh::option::setNumber("Mesh.Smoothing", 10);
