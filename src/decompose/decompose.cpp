@@ -351,6 +351,19 @@ void triangulate_block(const TopoDS_Solid& solid, Block& block) {
   }
 }
 
+/// Block `id` of `out` from its region (volume and centroid already known): its kind and its
+/// boundary triangulation.
+Block make_block(int id, const TopoDS_Solid& region, double volume, const Vec3& centroid, const Decomposition& out,
+                 double corner, const TopTools_DataMapOfShapeInteger& origin) {
+  Block b;
+  b.id = BlockId(id);
+  b.volume = volume;
+  b.centroid = centroid;
+  classify_block(region, corner, out.smooth_angle, out.sliver_width, origin, b);
+  triangulate_block(region, b);
+  return b;
+}
+
 struct SplitResult {
   std::vector<TopoDS_Solid> solids;
   TopTools_DataMapOfShapeInteger origin;  ///< split images of the tools -> their keys
@@ -686,15 +699,9 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
   // Every region was triangulated at kDeflection for its volume (volume_of, in the split).
   auto impl = std::make_shared<BlockShapesImpl>();
   const double corner = params.corner_angle_deg * std::numbers::pi / 180;
-  for (size_t i = 0; i < best.solids.size(); ++i) {
-    Block b;
-    b.id = BlockId(static_cast<int>(i));
-    b.volume = kept_volumes[i];
-    b.centroid = kept_centroids[i];
-    classify_block(best.solids[i], corner, out.smooth_angle, out.sliver_width, best.origin, b);
-    triangulate_block(best.solids[i], b);
-    out.blocks.push_back(std::move(b));
-  }
+  for (size_t i = 0; i < best.solids.size(); ++i)
+    out.blocks.push_back(make_block(static_cast<int>(i), best.solids[i], kept_volumes[i], kept_centroids[i], out,
+                                    corner, best.origin));
   double kept_volume = 0;
   for (const auto& b : out.blocks) kept_volume += b.volume;
   out.volume_error = std::abs(kept_volume - solid_volume) / solid_volume;
@@ -721,21 +728,21 @@ Decomposition decompose_solid(const geometry::Solid& solid, const geometry::Boun
   }
 }
 
-Decomposition make_decomposition(const std::vector<TopoDS_Solid>& regions, double diagonal,
+Decomposition make_decomposition(const std::vector<TopoDS_Solid>& regions, double diagonal, double solid_volume,
                                  const DecomposeParams& params) {
   Decomposition out;
   out.smooth_angle = params.smooth_angle_deg * std::numbers::pi / 180;
   out.sliver_width = params.sliver_width * diagonal;
   const double corner = params.corner_angle_deg * std::numbers::pi / 180;
   auto impl = std::make_shared<BlockShapesImpl>();
+  double total = 0;
   for (size_t i = 0; i < regions.size(); ++i) {
-    Block b;
-    b.id = BlockId(static_cast<int>(i));
-    b.volume = volume_of(regions[i], kDeflection * diagonal, &b.centroid);
-    classify_block(regions[i], corner, out.smooth_angle, out.sliver_width, impl->origin, b);
-    triangulate_block(regions[i], b);
-    out.blocks.push_back(std::move(b));
+    Vec3 centroid;
+    const double volume = volume_of(regions[i], kDeflection * diagonal, &centroid);
+    total += volume;
+    out.blocks.push_back(make_block(static_cast<int>(i), regions[i], volume, centroid, out, corner, impl->origin));
   }
+  out.volume_error = std::abs(total - solid_volume) / solid_volume;
   impl->solids = regions;
   out.shapes = BlockShapes(std::move(impl));
   return out;

@@ -33,8 +33,9 @@ gp_Vec oriented_tangent(const TopoDS_Edge& edge, bool at_end);
 std::vector<TopoDS_Edge> ordered_edges(const TopoDS_Wire& wire, const TopoDS_Face& face);
 
 /// Blocks from regions already cut (each one block, in this order): their volumes, kinds and
-/// triangulations, as decompose_solid gives them. No faces come from cuts (`origin` is empty).
-Decomposition make_decomposition(const std::vector<TopoDS_Solid>& regions, double diagonal,
+/// triangulations, as decompose_solid gives them, and their volumes' error against
+/// `solid_volume`. No faces come from cuts (`origin` is empty).
+Decomposition make_decomposition(const std::vector<TopoDS_Solid>& regions, double diagonal, double solid_volume,
                                  const DecomposeParams& params);
 
 }  // namespace mhx::decompose

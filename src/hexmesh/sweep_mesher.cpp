@@ -334,8 +334,8 @@ std::optional<SweptSolid> single_sweep(const TopoDS_Shape& shape, const geometry
       out.axis = (image(centre) - centre).normalized();
       out.levels = 2;
       out.cells = 1;
-      out.blocks = decompose::make_decomposition({TopoDS::Solid(shape)}, boundary.diagonal, decompose::DecomposeParams{});
-      out.blocks.volume_error = std::abs(out.blocks.blocks[0].volume - boundary.volume) / boundary.volume;
+      out.blocks = decompose::make_decomposition({TopoDS::Solid(shape)}, boundary.diagonal, boundary.volume,
+                                                 decompose::DecomposeParams{});
       extrude(qm, {{0, 0}}, {0, n},
               [&](const Vec3& p, int k) -> Vec3 { return p + (image(p) - p) * (static_cast<double>(k) / n); },
               out.axis, out.mesh.mesh);
@@ -407,10 +407,7 @@ std::optional<SweptSolid> sweep_mesh(const geometry::Solid& solid, const geometr
   out.axis = {d.X(), d.Y(), d.Z()};
   out.levels = static_cast<int>(levels.size());
   out.cells = static_cast<int>(cells.size());
-  out.blocks = decompose::make_decomposition(regions, diag, decompose::DecomposeParams{});
-  double total = 0;
-  for (const auto& b : out.blocks.blocks) total += b.volume;
-  out.blocks.volume_error = std::abs(total - boundary.volume) / boundary.volume;
+  out.blocks = decompose::make_decomposition(regions, diag, boundary.volume, decompose::DecomposeParams{});
 
   // One quad mesh of the cells, extruded through each block's level interval.
   const double h = params.size > 0 ? params.size : diag / 25;
