@@ -102,6 +102,54 @@ std::vector<std::vector<Eigen::Vector2d>> face_loops(const geometry::BoundaryMod
   return loops;
 }
 
+/// Solves dist(q + r m, E) = r for a curved edge E with ends a and b. f(r) = dist − r falls
+/// monotonically (dist is 1-Lipschitz) from f(0) ≥ 0, so the root is bracketed and found by
+/// Newton steps kept inside the bracket, with bisection where a step leaves it. The distance is
+/// to the closed edge (its ends included), so that f stays continuous where the nearest point
+/// moves onto an end; a root whose nearest point is an end is no contact of E (nullopt).
+/// Plain Newton on the edge's interior feet alone overshoots on a circle's arc and loses the
+/// contact, which shows as holes in a sheet's footprint.
+std::optional<double> grow_to_curved_edge(const Refiner& refiner, int g, const Vec3& a, const Vec3& b, const Vec3& q,
+                                          const Vec3& m, double r0, Vec3* foot) {
+  struct Eval {
+    double f = 0, df = -1;
+    Vec3 foot = Vec3::Zero();
+    bool interior = false;
+  };
+  auto eval = [&](double r) {
+    const Vec3 c = q + r * m;
+    Eval e;
+    double d = std::numeric_limits<double>::infinity();
+    if (const auto ct = refiner.contact(g, c)) d = ct->distance, e.foot = ct->foot, e.interior = true;
+    for (const Vec3* end : {&a, &b})
+      if ((c - *end).norm() < d) d = (c - *end).norm(), e.foot = *end, e.interior = false;
+    e.f = d - r;
+    e.df = d > 0 ? -(e.foot - c).dot(m) / d - 1 : -1;
+    return e;
+  };
+  const double diag = refiner.model().diagonal;
+  double lo = 0, hi = r0 > 0 ? r0 : 0.25 * diag;
+  Eval at_hi = eval(hi);
+  while (at_hi.f > 0) {  // f(lo) > 0 until a hi with f(hi) ≤ 0 is found
+    lo = hi;
+    hi *= 2;
+    if (hi > 4 * diag) return std::nullopt;
+    at_hi = eval(hi);
+  }
+  double r = hi;
+  Eval e = at_hi;
+  for (int it = 0; it < 100; ++it) {
+    if (std::abs(e.f) < 1e-14 * std::max(1.0, r) + 1e-15 || hi - lo < 1e-15 * std::max(1.0, hi)) break;
+    (e.f > 0 ? lo : hi) = r;
+    const double newton = std::abs(e.df) > 1e-12 ? r - e.f / e.df : -1;
+    r = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+    e = eval(r);
+  }
+  if (!e.interior || std::abs(e.f) > 1e-9 * diag) return std::nullopt;
+  if (foot) *foot = e.foot;
+  return r;
+}
+
 /// Solves dist(q + r m, G) = r for r by Newton's method from r0 (m: unit inward normal);
 /// in closed form when G is a plane. `foot`, if given, receives the contact point on G.
 std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0,
@@ -154,6 +202,7 @@ std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, cons
         return r;
       }
       if (r >= 0 && r0 <= 0) r0 = r;
+      return grow_to_curved_edge(refiner, g, pl.front(), pl.back(), q, m, r0, foot);
     }
   }
   double r = std::max(r0, 0.0);

@@ -73,23 +73,12 @@ TEST_P(FieldsOnEveryModel, PoincareHopfHoldsOnEverySurface) {
   EXPECT_LT(run.crossfield.max_index_defect, 1e-9);
 }
 
-// Every sheet mesh is an oriented manifold now (stage 2 leaves out the triangles that are not),
-// so every surface gets a field; the one known exception is a fan sheet of s05o whose field
-// misses Poincaré–Hopf by one (its fan is still jagged after the folds are left out).
+// Every sheet mesh is an oriented manifold (stage 2 leaves out the triangles that are not),
+// so every surface gets a field.
 TEST_P(FieldsOnEveryModel, EverySurfaceHasAField) {
   const auto& run = fields_run(GetParam());
-  const bool s05o = GetParam().find("s05o_cube_sphere") != std::string::npos;
-  int failed = 0;
-  for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s) {
-    const auto& f = run.crossfield.surfaces[s];
-    failed += !f.failure.empty();
-    if (!s05o) {
-      EXPECT_EQ(f.failure, "") << "surface " << s;
-    }
-  }
-  if (s05o) {
-    EXPECT_LE(failed, 1);
-  }
+  for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s)
+    EXPECT_EQ(run.crossfield.surfaces[s].failure, "") << "surface " << s;
 }
 
 // Sheet meshes leave stage 2 as oriented manifolds.
@@ -264,7 +253,7 @@ TEST(CrossField, SurfacesWithHolesAndFailures) {
   EXPECT_GT(holes, 0);
   EXPECT_TRUE(run.medial.report["crossfield"]["failed_surfaces"].empty());
   // The report lists exactly the surfaces without a field, each with its id and a reason
-  // (the plate with a boss has one, between two concave edges).
+  // (on the plate with a boss, whatever that list holds).
   const auto& pb = fields_run("builtin:plate_boss");
   const auto& listed = pb.medial.report["crossfield"]["failed_surfaces"];
   std::vector<int> failed;
