@@ -102,42 +102,78 @@ std::vector<std::vector<Eigen::Vector2d>> face_loops(const geometry::BoundaryMod
   return loops;
 }
 
-/// Solves dist(q + r m, E) = r for a curved edge E with ends a and b. f(r) = dist − r falls
-/// monotonically (dist is 1-Lipschitz) from f(0) ≥ 0, so the root is bracketed and found by
-/// Newton steps kept inside the bracket, with bisection where a step leaves it. The distance is
-/// to the closed edge (its ends included), so that f stays continuous where the nearest point
-/// moves onto an end; a root whose nearest point is an end is no contact of E (nullopt).
-/// Plain Newton on the edge's interior feet alone overshoots on a circle's arc and loses the
-/// contact, which shows as holes in a sheet's footprint.
-std::optional<double> grow_to_curved_edge(const Refiner& refiner, int g, const Vec3& a, const Vec3& b, const Vec3& q,
-                                          const Vec3& m, double r0, Vec3* foot) {
+/// The nearest point to c of generator g taken as a closed set: its interior feet (a face's
+/// with the "behind" flag), else a point of its border (a face's border edges and corners,
+/// an edge's two ends). Border edges shared by two faces of the same generator are inside it.
+struct Nearest {
+  double d = std::numeric_limits<double>::infinity();
+  Vec3 foot = Vec3::Zero();
+  bool interior = false;
+  bool behind = false;
+};
+
+Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
+  const auto& model = refiner.model();
+  const Generator& gen = refiner.generators().generators[g];
+  Nearest n;
+  if (const auto ct = refiner.contact(g, c)) n = {ct->distance, ct->foot, true, ct->behind};
+  auto consider_point = [&](const Vec3& p) {
+    if ((c - p).norm() < n.d) n = {(c - p).norm(), p, false, false};
+  };
+  auto consider_ends = [&](const geometry::BoundaryEdge& be) {
+    for (VertexId v : be.vertices) consider_point(model.vertices[v.index()].point);
+  };
+  if (gen.kind == EntityKind::Vertex) return n;
+  if (gen.kind == EntityKind::Edge) {
+    consider_ends(model.edges[gen.members[0]]);
+    return n;
+  }
+  auto member = [&](FaceId f) { return f.valid() && std::count(gen.members.begin(), gen.members.end(), f.value) > 0; };
+  for (int f : gen.members)
+    for (EdgeId e : model.faces[f].edges) {
+      const auto& be = model.edges[e.index()];
+      if (be.degenerate || be.seam || (member(be.faces[0]) && member(be.faces[1]))) continue;
+      if (const auto foot = refiner.exact().project_to_edge(e, c); foot && foot->distance < n.d)
+        n = {foot->distance, foot->point, false, false};
+      consider_ends(be);
+    }
+  return n;
+}
+
+/// Solves dist(q + r m, G) = r for a curved generator G. With the distance to G as a closed
+/// set, f(r) = dist − r is continuous and falls monotonically (dist is 1-Lipschitz) from
+/// f(0) ≥ 0, so its root is bracketed and found by Newton steps kept inside the bracket, with
+/// bisection where a step would leave it. A root whose nearest point is on G's border, or
+/// seen from behind a face, is no contact of G (nullopt); so is one beyond `limit`.
+/// Plain Newton steps on the interior feet alone overshoot on a circular arc or a cylinder and
+/// lose the contact, which showed as holes in sheets' footprints (s05o, i10o).
+std::optional<double> grow_bracketed(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0,
+                                     double limit, Vec3* foot) {
   struct Eval {
     double f = 0, df = -1;
-    Vec3 foot = Vec3::Zero();
-    bool interior = false;
+    Nearest n;
   };
   auto eval = [&](double r) {
     const Vec3 c = q + r * m;
     Eval e;
-    double d = std::numeric_limits<double>::infinity();
-    if (const auto ct = refiner.contact(g, c)) d = ct->distance, e.foot = ct->foot, e.interior = true;
-    for (const Vec3* end : {&a, &b})
-      if ((c - *end).norm() < d) d = (c - *end).norm(), e.foot = *end, e.interior = false;
-    e.f = d - r;
-    e.df = d > 0 ? -(e.foot - c).dot(m) / d - 1 : -1;
+    e.n = nearest_closed(refiner, g, c);
+    e.f = e.n.d - r;
+    e.df = e.n.d > 0 ? -(e.n.foot - c).dot(m) / e.n.d - 1 : -1;
     return e;
   };
   const double diag = refiner.model().diagonal;
-  double lo = 0, hi = r0 > 0 ? r0 : 0.25 * diag;
+  double lo = 0, hi = std::isfinite(limit) ? limit : (r0 > 0 ? r0 : 0.25 * diag);
   Eval at_hi = eval(hi);
   while (at_hi.f > 0) {  // f(lo) > 0 until a hi with f(hi) ≤ 0 is found
+    if (std::isfinite(limit)) return std::nullopt;
     lo = hi;
     hi *= 2;
     if (hi > 4 * diag) return std::nullopt;
     at_hi = eval(hi);
   }
-  double r = hi;
-  Eval e = at_hi;
+  // Start inside the bracket from r0 when it is there (a neighbour's radius is a good guess).
+  double r = r0 > lo && r0 < hi ? r0 : hi;
+  Eval e = r == hi ? at_hi : eval(r);
   for (int it = 0; it < 100; ++it) {
     if (std::abs(e.f) < 1e-14 * std::max(1.0, r) + 1e-15 || hi - lo < 1e-15 * std::max(1.0, hi)) break;
     (e.f > 0 ? lo : hi) = r;
@@ -145,15 +181,17 @@ std::optional<double> grow_to_curved_edge(const Refiner& refiner, int g, const V
     r = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
     e = eval(r);
   }
-  if (!e.interior || std::abs(e.f) > 1e-9 * diag) return std::nullopt;
-  if (foot) *foot = e.foot;
+  if (!e.n.interior || e.n.behind || std::abs(e.f) > 1e-9 * diag) return std::nullopt;
+  if (foot) *foot = e.n.foot;
   return r;
 }
 
-/// Solves dist(q + r m, G) = r for r by Newton's method from r0 (m: unit inward normal);
-/// in closed form when G is a plane. `foot`, if given, receives the contact point on G.
+/// Solves dist(q + r m, G) = r for r (m: unit inward normal): in closed form when G is a plane
+/// or a straight edge, else by grow_bracketed from r0. `foot`, if given, receives the contact
+/// point on G. A finite `limit` lets a curved G give up early when it is not reached by then
+/// (the closed forms ignore it: the caller compares anyway).
 std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0,
-                              Vec3* foot = nullptr) {
+                              Vec3* foot = nullptr, double limit = std::numeric_limits<double>::infinity()) {
   const Generator& gen = refiner.generators().generators[g];
   const auto& model = refiner.model();
   if (gen.kind == EntityKind::Face && model.faces[gen.members[0]].type == geometry::SurfaceType::Plane) {
@@ -202,25 +240,9 @@ std::optional<double> grow_to(const Refiner& refiner, int g, const Vec3& q, cons
         return r;
       }
       if (r >= 0 && r0 <= 0) r0 = r;
-      return grow_to_curved_edge(refiner, g, pl.front(), pl.back(), q, m, r0, foot);
     }
   }
-  double r = std::max(r0, 0.0);
-  for (int it = 0; it < 40; ++it) {
-    const Vec3 c = q + r * m;
-    const auto ct = refiner.contact(g, c);
-    if (!ct || ct->behind) return std::nullopt;
-    const double f = ct->distance - r;
-    if (std::abs(f) < 1e-14 * std::max(1.0, r) + 1e-15) {
-      if (foot) *foot = ct->foot;
-      return r;
-    }
-    const Vec3 t = (ct->foot - c) / std::max(ct->distance, 1e-300);
-    const double df = -t.dot(m) - 1;  // d/dr of dist(q + r m, G) - r
-    if (std::abs(df) < 1e-12) return std::nullopt;
-    r = std::max(0.0, r - f / df);
-  }
-  return std::nullopt;
+  return grow_bracketed(refiner, g, q, m, r0, limit, foot);
 }
 
 /// The maximal ball tangent to face generator `ga` at q: its radius and the generator it meets.
@@ -249,7 +271,7 @@ class FootprintMap {
     for (const auto& [dist, g] : order) {
       if (dist > 2 * best.r) break;
       Vec3 foot;
-      const auto r0 = grow_to(refiner_, g, q, m, std::isfinite(best.r) ? best.r : 0.0, &foot);
+      const auto r0 = grow_to(refiner_, g, q, m, std::isfinite(best.r) ? best.r : 0.0, &foot, best.r);
       if (!r0) continue;
       // A generator touching A at q itself (its own concave edge) is not a second contact.
       if ((foot - q).norm() < 1e-9 * model_.diagonal) continue;
@@ -266,6 +288,31 @@ class FootprintMap {
   int ga_;
   const Chart& chart_;
 };
+
+/// The face generator across a convex edge of face A that passes through q (within 1e-9 of
+/// the diagonal), or -1. At such a point the ball tangent to A has radius 0 and belongs to
+/// the sheet between A and that face; growing a ball there would skip the face (it is met at
+/// q itself) and pick a far generator, leaving a jagged sheet border along the edge.
+int convex_rim_generator(const Refiner& refiner, int fa, const Vec3& q) {
+  const auto& model = refiner.model();
+  const double tol = 1e-9 * model.diagonal;
+  for (EdgeId e : model.faces[fa].edges) {
+    const auto& be = model.edges[e.index()];
+    if (be.degenerate || be.seam || be.convexity != geometry::Convexity::Convex || !be.faces[1].valid()) continue;
+    const FaceId other = be.faces[0].value == fa ? be.faces[1] : be.faces[0];
+    const int g = refiner.generators().face_generator[other.index()];
+    if (g < 0) continue;
+    Box3 box;
+    for (const Vec3& p : be.polyline) box.extend(p);
+    if ((q - q.cwiseMax(box.min()).cwiseMin(box.max())).norm() > 1e-3 * model.diagonal) continue;
+    bool on = false;
+    for (VertexId v : be.vertices) on = on || (model.vertices[v.index()].point - q).norm() < tol;
+    if (!on)
+      if (const auto foot = refiner.exact().project_to_edge(e, q)) on = foot->distance < tol;
+    if (on) return g;
+  }
+  return -1;
+}
 
 }  // namespace
 
@@ -309,7 +356,14 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
 
     // Label every vertex (in parallel); cut every edge whose ends differ.
     std::vector<Growth> vg(m.points.size());
-    parallel_for(m.points.size(), maps.size(), [&](size_t w, size_t i) { vg[i] = maps[w].grow(m.points[i]); });
+    parallel_for(m.points.size(), maps.size(), [&](size_t w, size_t i) {
+      if (m.on_constraint[i])
+        if (const int g = convex_rim_generator(*refiners[w], fa, chart.to3d(refiners[w]->exact(), m.points[i])); g >= 0) {
+          vg[i] = {g, 0.0};
+          return;
+        }
+      vg[i] = maps[w].grow(m.points[i]);
+    });
     struct Cut {
       Eigen::Vector2d q = Eigen::Vector2d::Zero();
       double t = 0.5;  ///< where along the edge (min index → max index)
@@ -465,9 +519,10 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       parallel_for(pts.size(), refiners.size(), [&](size_t w, size_t n) {
         const Refiner& rf = *refiners[w];
         const Vec3 q = chart.to3d(rf.exact(), pts[n]), dir = chart.inward(rf.exact(), pts[n]);
-        const auto r = grow_to(rf, label, q, dir, 0.0);
+        auto r = grow_to(rf, label, q, dir, 0.0);
         MedialPoint mp;
         bool good = r.has_value();
+        if (!good && convex_rim_generator(rf, fa, q) == label) good = true, r = 0.0;
         if (good && *r <= 1e-7 * model.diagonal) {  // on a convex edge of A: a ball of radius 0
           mp.position = q;
           mp.touches = {{EntityRef{mo.generators[ga].kind, fa}, Vec3::Zero()},

@@ -314,3 +314,93 @@ TEST(Medial, IsDeterministic) {
       EXPECT_EQ(a.medial.surfaces[s].triangles, b.medial.surfaces[s].triangles);
   }
 }
+
+namespace {
+
+/// The largest distance, in sample spacings, from a border vertex of a re-meshed sheet to
+/// whatever should be there: the solid's boundary (radius 0), a medial edge, or another sheet
+/// (a seam the stage kept no edge for); distances to segments (edge pieces and other sheets'
+/// mesh edges), capped at 3 spacings. A hole in a sheet, or a border that stops short of a
+/// convex edge, shows as a large value.
+double worst_border_gap(const MedialObject& mo, int* surface) {
+  const double h = mo.spacing;
+  struct Segment {
+    Vec3 a, b;
+    int surface;  ///< -1 for a medial edge
+  };
+  std::vector<Segment> segments;
+  for (const auto& e : mo.edges)
+    for (size_t k = 0; k + 1 < e.polyline.size(); ++k)
+      segments.push_back({mo.points[e.polyline[k]].position, mo.points[e.polyline[k + 1]].position, -1});
+  for (size_t s = 0; s < mo.surfaces.size(); ++s)
+    for (const auto& t : mo.surfaces[s].triangles)
+      for (int k = 0; k < 3; ++k)
+        segments.push_back({mo.points[mo.surfaces[s].points[t[k]]].position,
+                            mo.points[mo.surfaces[s].points[t[(k + 1) % 3]]].position, static_cast<int>(s)});
+  // Segments by the grid cell (size 4h) of their midpoint; a segment of length ≤ 2h within
+  // 3h of a point has its midpoint within 4h, so the 27 cells around the point hold it.
+  auto cell = [&](const Vec3& x) {
+    return std::array<long, 3>{std::lround(std::floor(x.x() / (4 * h))), std::lround(std::floor(x.y() / (4 * h))),
+                               std::lround(std::floor(x.z() / (4 * h)))};
+  };
+  std::map<std::array<long, 3>, std::vector<int>> grid;
+  std::vector<int> long_segments;
+  for (size_t i = 0; i < segments.size(); ++i) {
+    if ((segments[i].b - segments[i].a).norm() > 2 * h) long_segments.push_back(static_cast<int>(i));
+    else grid[cell(0.5 * (segments[i].a + segments[i].b))].push_back(static_cast<int>(i));
+  }
+  auto seg_dist = [](const Segment& sg, const Vec3& p) {
+    const Vec3 ab = sg.b - sg.a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - sg.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (sg.a + t * ab - p).norm();
+  };
+  double worst = 0;
+  for (size_t s = 0; s < mo.surfaces.size(); ++s) {
+    const auto& surf = mo.surfaces[s];
+    if (!surf.remeshed) continue;
+    std::map<std::pair<int, int>, int> uses;
+    for (const auto& t : surf.triangles)
+      for (int k = 0; k < 3; ++k) ++uses[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+    std::set<int> border;
+    for (const auto& [e, n] : uses)
+      if (n == 1) border.insert(e.first), border.insert(e.second);
+    for (int v : border) {
+      const MedialPoint& p = mo.points[surf.points[v]];
+      double d = std::min(3 * h, p.radius);  // radius 0 on a convex edge
+      const auto c = cell(p.position);
+      auto consider = [&](int i) {
+        if (segments[i].surface != static_cast<int>(s)) d = std::min(d, seg_dist(segments[i], p.position));
+      };
+      for (long dx = -1; dx <= 1; ++dx)
+        for (long dy = -1; dy <= 1; ++dy)
+          for (long dz = -1; dz <= 1; ++dz)
+            if (auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz}); it != grid.end())
+              for (int i : it->second) consider(i);
+      for (int i : long_segments) consider(i);
+      if (d / h > worst) worst = d / h, *surface = static_cast<int>(s);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+// Re-meshed sheets have no holes and no ragged borders: every border vertex is on the
+// boundary, on a medial edge or next to another sheet, within 1.5 spacings (a sheet's own
+// points and a seam's are up to about one spacing apart). Growth that lost a cylinder left
+// holes over 3 spacings wide on i10o, and rim vertices labelled by a far face left saw-tooth
+// borders along convex edges. On the plate with a boss, the boss's corner sheets end at the
+// boss's foot next to Voronoi-fan sheets of its concave edges, which stop 2.4 spacings short.
+void expect_sheet_borders_meet(const std::string& input, double allowed) {
+  const auto& run = medial_run(input);
+  int surface = -1;
+  const double gap = worst_border_gap(run.medial, &surface);
+  std::cout << input << ": worst border gap " << gap << " spacings (surface " << surface << ")\n";
+  EXPECT_LE(gap, allowed) << "surface " << surface;
+}
+TEST_P(HexMeInvariants, RemeshedSheetBordersMeetSomething) {
+  expect_sheet_borders_meet(test::model_path("hexme/" + GetParam()), 1.5);
+}
+TEST_P(BuiltinInvariants, RemeshedSheetBordersMeetSomething) {
+  expect_sheet_borders_meet(GetParam(), GetParam() == "builtin:plate_boss" ? 2.5 : 1.5);
+}

@@ -221,17 +221,33 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
                            return n;
                          });
 
-// The generic HexMe models not in the list above still have a few dangling ends, where the
-// medial stage leaves a gap: a sheet whose mesh stops short of its seam (i10o: 2), a seam whose
-// other sheets share no boundary entity with the trace (s10o: 1). This keeps them from growing
-// while they are worked on.
-TEST(NetworkKnownGaps, FewDanglingEndsLeft) {
-  const std::map<std::string, int> limit = {
-      {"s10o_cyl_cutsphere.step", 1}, {"i10o_simp.step", 2}};
-  for (const auto& [model, most] : limit) {
+// The generic HexMe models not in the list above. Their networks are complete (no dangling
+// end since the medial stage's sheets lost their holes on i10o) and their boundary lines lie on
+// the boundary, but a few boundary-line points are not one ball radius from their medial point
+// (s10o: pieces continued next to the cylinder's near-degenerate axis; i10o: two pieces ending
+// on the boundary 25 units from their boundary line's end), so the parametrised tests above
+// would fail on them. This keeps those counts from growing while they are worked on.
+TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 13}, {"i10o_simp.step", 2}};
+  for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
-    EXPECT_LE(c.run.network.dangling, most) << model;
+    const auto& net = c.run.network;
+    const auto& mo = c.run.fields.medial.medial;
+    EXPECT_EQ(net.dangling, 0) << model;
     EXPECT_LE(c.run.partition.max_boundary_gap, 1e-3) << model;
+    int off = 0;
+    for (const auto& bl : c.run.partition.boundary_lines) {
+      if (bl.streamline < 0) continue;
+      const auto& s = net.streamlines[bl.streamline];
+      for (size_t k = 0; k < bl.points.size(); ++k) {
+        const double d = (bl.points[k] - s.polyline[k]).norm();
+        off += k + 1 == bl.points.size() && s.end == LineEnd::Boundary
+                   ? d > 0.25 * mo.spacing
+                   : std::abs(d - s.radius[k]) > 0.02 * s.radius[k] + 0.1 * mo.spacing;
+      }
+    }
+    std::cout << model << ": " << off << " boundary-line points off\n";
+    EXPECT_LE(off, most) << model;
   }
 }
 
