@@ -133,6 +133,12 @@ Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
     for (EdgeId e : model.faces[f].edges) {
       const auto& be = model.edges[e.index()];
       if (be.degenerate || be.seam || (member(be.faces[0]) && member(be.faces[1]))) continue;
+      // Skip edges that cannot come closer than what is found (the polyline's box, widened
+      // for the arcs between its points).
+      Box3 box;
+      for (const Vec3& p : be.polyline) box.extend(p);
+      const double margin = 0.05 * be.length + 1e-9 * model.diagonal;
+      if ((c - c.cwiseMax(box.min()).cwiseMin(box.max())).norm() > n.d + margin) continue;
       if (const auto foot = refiner.exact().project_to_edge(e, c); foot && foot->distance < n.d)
         n = {foot->distance, foot->point, false, false};
       consider_ends(be);
