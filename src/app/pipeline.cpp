@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "core/error.h"
 #include "decompose/axis_cuts.h"
@@ -253,6 +254,13 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                     {"faces", run.partition_faces.size()},
                     {"invalid_faces", run.partition_faces.invalid()},
                     {"skipped_strips", skipped}};
+  const auto& ob = run.partition.open;
+  r["partition"]["open_border"] = {{"length", ob.length / b.diagonal},
+                                   {"worst", ob.worst / b.diagonal},
+                                   {"worst_surface", ob.worst_surface},
+                                   {"worst_at", {ob.worst_at.x(), ob.worst_at.y(), ob.worst_at.z()}}};
+  auto& crossing = r["partition"]["crossings"] = nlohmann::json::array();
+  for (const auto& [a, b2] : run.partition.crossings) crossing.push_back({a, b2});
   return run;
 }
 
@@ -319,6 +327,16 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
     try {
       Stopwatch t_dec;
       ctx.report("decompose", 0);
+      if (const auto& ob = run.network.partition.open; run.medial_route && options.skip_open_partitions && ob.length > 0) {
+        r["time"]["decompose_s"] = t_dec.seconds();
+        const double diag = medial.boundary.diagonal;
+        std::ostringstream msg;
+        msg << "partition surface " << ob.worst_surface << " ends inside the solid (at " << ob.worst_at.x() << ", "
+            << ob.worst_at.y() << ", " << ob.worst_at.z() << ", " << ob.worst / diag
+            << " of the diagonal from the boundary and every other partition surface; " << ob.length / diag
+            << " diagonals of partition border end so), so the partition surfaces cannot close the regions; not split";
+        throw StageError("decompose", msg.str());
+      }
       run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
       r["time"]["decompose_s"] = t_dec.seconds();
       const auto& d = run.blocks;

@@ -116,6 +116,10 @@ struct RunOptions {
   /// When the decomposition fails on a 2.5D part, mesh it by the sweep route instead
   /// (hexmesh/sweep_mesher.h).
   bool sweep_fallback = true;
+  /// Split only partition surfaces that can close regions: when some end inside the solid
+  /// (`partition.open_border`), the split cannot give blocks, and is skipped (it can take
+  /// minutes on curved parts) with a decompose error naming the surface.
+  bool skip_open_partitions = true;
 };
 
 /// \brief Stages 1–7. A failure in stage 7 (a region that is not a block, a block Gmsh cannot

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <set>
 #include <unordered_map>
 
@@ -100,6 +101,97 @@ std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurfa
   return {out.begin(), out.end()};
 }
 
+namespace {
+
+/// Distance from p to triangle abc (closest point by regions, after Ericson's
+/// "Real-Time Collision Detection" §5.1.5).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.norm();
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double den = 1 / (va + vb + vc);
+  return (p - (a + ab * (vb * den) + ac * (vc * den))).norm();
+}
+
+}  // namespace
+
+Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces, const geometry::ExactGeometry& exact,
+                                  double tolerance, double cell) {
+  // Every strip's triangles (strip k of surface s: a line of n points, then its n feet).
+  struct Tri {
+    int strip;
+    Vec3 v[3];
+  };
+  std::vector<Tri> tris;
+  struct Segment {
+    Vec3 a, b;
+    int strip, surface;
+  };
+  std::vector<Segment> borders;
+  int strip_id = 0;
+  for (const auto& ps : surfaces)
+    for (const auto& st : ps.strips) {
+      const size_t n = st.line.size();
+      for (size_t i = 0; i + 1 < n; ++i) {
+        tris.push_back({strip_id, {st.line[i], st.line[i + 1], st.feet[i + 1]}});
+        tris.push_back({strip_id, {st.line[i], st.feet[i + 1], st.feet[i]}});
+        borders.push_back({st.line[i], st.line[i + 1], strip_id, ps.id});
+      }
+      if (n >= 2) {
+        borders.push_back({st.line.front(), st.feet.front(), strip_id, ps.id});
+        borders.push_back({st.line.back(), st.feet.back(), strip_id, ps.id});
+      }
+      ++strip_id;
+    }
+  using Key = std::array<int, 3>;
+  auto key_of = [&](const Vec3& x) {
+    const Eigen::Vector3i k = (x / cell).array().floor().cast<int>();
+    return Key{k.x(), k.y(), k.z()};
+  };
+  std::map<Key, std::vector<int>> grid;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Tri& tr = tris[t];
+    const Vec3 lo = tr.v[0].cwiseMin(tr.v[1]).cwiseMin(tr.v[2]).array() - tolerance;
+    const Vec3 hi = tr.v[0].cwiseMax(tr.v[1]).cwiseMax(tr.v[2]).array() + tolerance;
+    const Key a = key_of(lo), b = key_of(hi);
+    for (int i = a[0]; i <= b[0]; ++i)
+      for (int j = a[1]; j <= b[1]; ++j)
+        for (int k = a[2]; k <= b[2]; ++k) grid[{i, j, k}].push_back(static_cast<int>(t));
+  }
+  Partition::OpenBorder out;
+  out.tolerance = tolerance;
+  for (const Segment& sg : borders) {
+    const double len = (sg.b - sg.a).norm();
+    if (len == 0) continue;
+    // The segment's middle: its ends are shared with neighbouring segments.
+    const Vec3 m = 0.5 * (sg.a + sg.b);
+    double d = exact.distance_to_boundary_fast(m);
+    if (d <= tolerance) continue;
+    if (const auto it = grid.find(key_of(m)); it != grid.end())
+      for (int t : it->second) {
+        if (tris[t].strip == sg.strip) continue;
+        d = std::min(d, point_triangle_distance(m, tris[t].v[0], tris[t].v[1], tris[t].v[2]));
+        if (d <= tolerance) break;
+      }
+    if (d <= tolerance) continue;
+    out.length += len;
+    if (d > out.worst) out.worst = d, out.worst_at = m, out.worst_surface = sg.surface;
+  }
+  return out;
+}
+
 Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,
                           const network::LineNetwork& net, const geometry::BoundaryModel& model,
                           const geometry::ExactGeometry& exact) {
@@ -159,6 +251,7 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
     for (const Vec3& x : bl.points)
       out.max_boundary_gap = std::max(out.max_boundary_gap, exact.distance_to_boundary_fast(x) / model.diagonal);
   out.crossings = find_crossings(out.surfaces, std::max(mo.spacing, model.diagonal / 128));
+  out.open = open_border(out.surfaces, exact, 1e-3 * model.diagonal, std::max(mo.spacing, model.diagonal / 128));
   return out;
 }
 

@@ -52,7 +52,21 @@ struct Partition {
   /// Pairs of partition surfaces that cross: an edge of one's triangles pierces the inside of
   /// the other's (meeting along shared lines, or touching, does not count).
   std::vector<std::pair<int, int>> crossings;
+  /// Length of strip borders (medial-line sides and end segments; the boundary lines lie on
+  /// the boundary) that end inside the solid: farther than `OpenBorder::tolerance` from the
+  /// boundary and from every other strip. Such a partition surface cannot close a cell.
+  struct OpenBorder {
+    double length = 0;                          ///< model units
+    double worst = 0;                           ///< largest such distance, model units
+    Vec3 worst_at = Vec3::Zero();               ///< where
+    int worst_surface = -1;                     ///< on which partition surface
+    double tolerance = 0;
+  } open;
 };
+
+/// \brief The open border of `surfaces` (see Partition::OpenBorder), with the given tolerance.
+Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces, const geometry::ExactGeometry& exact,
+                                  double tolerance, double cell);
 
 /// \brief Pairs (id, id) of surfaces whose triangles cross: an edge of one pierces the inside of
 /// a triangle of the other (away from its edges). `cell`: grid size for the search.

@@ -201,26 +201,29 @@ TEST(HexMeshAxisOGrid, CylinderIsTheFiveBlockOGrid) {
 }
 
 // HexMe s07o (a cube with a quarter-round notch along part of an edge): the medial route's
-// partition surfaces do not close its cells yet, so the split is refused; the cube is a 2.5D
-// part, and the sweep route meshes it, keeping why the first route failed in the report.
+// partition surfaces do not close its cells yet (some end inside the solid), so the split is
+// skipped; the cube is a 2.5D part, and the sweep route meshes it, keeping why the first route
+// failed in the report.
 TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
   const auto& run = pipeline_run(test::model_path("hexme/s07o_notch.step"));
   ASSERT_TRUE(run.failure.empty()) << run.failure;
   const auto& r = run.network.fields.medial.report;
   EXPECT_EQ(r.at("route"), "medial, then sweep");
-  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("decompose: ", 0), 0u);
+  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("decompose: partition surface ", 0), 0u);
+  EXPECT_NE(r.at("sweep").at("because").get<std::string>().find("ends inside the solid"), std::string::npos);
+  EXPECT_GT(r.at("partition").at("open_border").at("length").get<double>(), 0);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Swept), 3);
   EXPECT_EQ(r.at("blocks").at("swept"), 3);
 }
 
 // The flip prism: its Type-1 line's partition surfaces end inside the solid, so the medial
-// route's regions are not blocks; it is one sweep between its end triangles.
+// route does not split; it is one sweep between its end triangles.
 TEST(HexMeshSweepRoute, FlipPrismIsSweptAfterTheMedialRouteFails) {
   const auto& run = pipeline_run("builtin:flip_prism");
   ASSERT_TRUE(run.failure.empty()) << run.failure;
   const auto& r = run.network.fields.medial.report;
   EXPECT_EQ(r.at("route"), "medial, then sweep");
-  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("decompose: ", 0), 0u);
+  EXPECT_NE(r.at("sweep").at("because").get<std::string>().find("ends inside the solid"), std::string::npos);
   EXPECT_EQ(r.at("sweep").at("cells"), 1);
 }
 

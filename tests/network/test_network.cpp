@@ -371,3 +371,51 @@ TEST(NetworkPaperCases, PartitionSurfacesDoNotCross) {
     EXPECT_TRUE(c.run.partition.crossings.empty()) << spec << ": " << c.run.partition.crossings.size() << " pairs";
   }
 }
+
+// The open-border measure: a strip whose medial line is in the air is open along it; a second
+// strip from the same line to the other side closes that line; their end segments are open
+// unless they lie on the boundary (here the box's side faces).
+TEST(PartitionOpenBorder, StripsEndingInsideTheSolidAreOpen) {
+  const auto& c = network_run("builtin:box:lx=6,ly=4,lz=2");  // |x| ≤ 3, |y| ≤ 2, |z| ≤ 1
+  using V = Eigen::Vector3d;
+  auto surface = [](int id, double x0, double x1, double zfoot) {
+    partition::PartitionSurface ps;
+    ps.id = id;
+    partition::Strip st;
+    for (int i = 0; i <= 8; ++i) {
+      const double x = x0 + (x1 - x0) * i / 8;
+      st.line.push_back(V(x, 0, 0));
+      st.feet.push_back(V(x, 0, zfoot));
+    }
+    ps.strips.push_back(st);
+    return ps;
+  };
+  const double tol = 1e-6, cell = 0.5;
+  const auto up = surface(0, -3, 3, 1), down = surface(1, -3, 3, -1);
+  const auto alone = partition::open_border({up}, *c.exact, tol, cell);
+  EXPECT_NEAR(alone.length, 6, 1e-9);  // its medial line, x from -3 to 3 at z = 0
+  EXPECT_EQ(alone.worst_surface, 0);
+  EXPECT_NEAR(alone.worst, 1, 1e-9);    // the middle of the line is 1 from the top and bottom
+  EXPECT_EQ(partition::open_border({up, down}, *c.exact, tol, cell).length, 0);
+  const auto shorter = partition::open_border({surface(0, -1, 1, 1), surface(1, -1, 1, -1)}, *c.exact, tol, cell);
+  EXPECT_NEAR(shorter.length, 4, 1e-9);  // the four end segments at x = ±1
+}
+
+// Partition surfaces of the paper's cases and of the models the medial route decomposes end on
+// the boundary or on another partition surface (partition.open_border = 0): together they can
+// cut the solid into closed regions.
+TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
+  std::vector<std::string> inputs;
+  for (const auto& s : test::builtin_specs())
+    if (s != "builtin:flip_prism") inputs.push_back(s);
+  for (const char* m : {"s01o_cube.step", "s02o_prism.step", "s03o_pentagon.step", "s04o_tetrahedron.step",
+                        "s06o_dodecahedron.step"})
+    inputs.push_back(test::model_path(std::string("hexme/") + m));
+  for (const auto& in : inputs) {
+    const auto& open = network_run(in).run.partition.open;
+    EXPECT_EQ(open.length, 0) << in << ": surface " << open.worst_surface << " ends " << open.worst << " inside at "
+                              << open.worst_at.transpose();
+  }
+  // The flip prism's Type-1 line gets too few streamlines for its partition surfaces to close.
+  EXPECT_GT(network_run("builtin:flip_prism").run.partition.open.length, 0);
+}
