@@ -127,9 +127,22 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
 
 }  // namespace
 
-Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces, const geometry::ExactGeometry& exact,
-                                  double tolerance, double cell) {
-  // Every strip's triangles (strip k of surface s: a line of n points, then its n feet).
+namespace {
+
+/// A strip border segment that ends inside the solid.
+struct OpenSegment {
+  int surface = -1;   ///< partition surface id
+  int strip = -1;     ///< index into that surface's strips
+  bool line = false;  ///< on the strip's medial line (else an end segment)
+  double length = 0, distance = 0;
+  Vec3 middle = Vec3::Zero();
+};
+
+/// Every border segment of every strip (medial-line pieces and the two end segments; the
+/// boundary line lies on the boundary) whose middle is farther than `tolerance` from the
+/// solid's boundary and from every other strip.
+std::vector<OpenSegment> open_segments(const std::vector<PartitionSurface>& surfaces,
+                                       const geometry::ExactGeometry& exact, double tolerance, double cell) {
   struct Tri {
     int strip;
     Vec3 v[3];
@@ -137,23 +150,29 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
   std::vector<Tri> tris;
   struct Segment {
     Vec3 a, b;
-    int strip, surface;
+    int strip;
+    OpenSegment info;
   };
   std::vector<Segment> borders;
   int strip_id = 0;
   for (const auto& ps : surfaces)
-    for (const auto& st : ps.strips) {
+    for (size_t k = 0; k < ps.strips.size(); ++k, ++strip_id) {
+      const auto& st = ps.strips[k];
       const size_t n = st.line.size();
+      OpenSegment info;
+      info.surface = ps.id;
+      info.strip = static_cast<int>(k);
       for (size_t i = 0; i + 1 < n; ++i) {
         tris.push_back({strip_id, {st.line[i], st.line[i + 1], st.feet[i + 1]}});
         tris.push_back({strip_id, {st.line[i], st.feet[i + 1], st.feet[i]}});
-        borders.push_back({st.line[i], st.line[i + 1], strip_id, ps.id});
+        info.line = true;
+        borders.push_back({st.line[i], st.line[i + 1], strip_id, info});
       }
       if (n >= 2) {
-        borders.push_back({st.line.front(), st.feet.front(), strip_id, ps.id});
-        borders.push_back({st.line.back(), st.feet.back(), strip_id, ps.id});
+        info.line = false;
+        borders.push_back({st.line.front(), st.feet.front(), strip_id, info});
+        borders.push_back({st.line.back(), st.feet.back(), strip_id, info});
       }
-      ++strip_id;
     }
   using Key = std::array<int, 3>;
   auto key_of = [&](const Vec3& x) {
@@ -170,8 +189,7 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
       for (int j = a[1]; j <= b[1]; ++j)
         for (int k = a[2]; k <= b[2]; ++k) grid[{i, j, k}].push_back(static_cast<int>(t));
   }
-  Partition::OpenBorder out;
-  out.tolerance = tolerance;
+  std::vector<OpenSegment> out;
   for (const Segment& sg : borders) {
     const double len = (sg.b - sg.a).norm();
     if (len == 0) continue;
@@ -186,8 +204,24 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
         if (d <= tolerance) break;
       }
     if (d <= tolerance) continue;
-    out.length += len;
-    if (d > out.worst) out.worst = d, out.worst_at = m, out.worst_surface = sg.surface;
+    OpenSegment o = sg.info;
+    o.length = len;
+    o.distance = d;
+    o.middle = m;
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace
+
+Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces, const geometry::ExactGeometry& exact,
+                                  double tolerance, double cell) {
+  Partition::OpenBorder out;
+  out.tolerance = tolerance;
+  for (const auto& o : open_segments(surfaces, exact, tolerance, cell)) {
+    out.length += o.length;
+    if (o.distance > out.worst) out.worst = o.distance, out.worst_at = o.middle, out.worst_surface = o.surface;
   }
   return out;
 }
@@ -213,12 +247,15 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
     }
     return line_kept;
   };
+  // Which streamline piece each strip projects: (partition id, strip index) → piece.
+  std::map<std::pair<int, int>, int> piece_of_strip;
   auto record = [&](BoundaryLine bl, const std::vector<Vec3>& line_kept) {
     if (bl.points.size() < 2) return;
     if (bl.partition >= 0 && bl.partition < net.partitions) {
       auto& ps = out.surfaces[bl.partition];
       if (ps.singularity < 0) ps.singularity = bl.singularity;
       add_strip(ps, line_kept, bl.points, tiny);
+      if (bl.streamline >= 0) piece_of_strip[{ps.id, static_cast<int>(ps.strips.size())}] = bl.streamline;
       ps.strips.push_back({line_kept, bl.points});
     }
     out.boundary_lines.push_back(std::move(bl));
@@ -247,11 +284,50 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
       record(std::move(bl), kept);
     }
   }
+  // A piece projected onto one of its sheet's generators only (the other would put a dihedral
+  // angle into the partition surface, paper §6) leaves the surface ending at its medial line.
+  // Where no other partition surface goes on from that line (over half its length), the
+  // surface cannot close a region: the piece is projected onto the sheet's other generator
+  // too, dihedral and all.
+  const double cell = std::max(mo.spacing, model.diagonal / 128), tolerance = 1e-3 * model.diagonal;
+  {
+    std::map<int, double> open_line;  // piece → open length of its medial line
+    for (const auto& o : open_segments(out.surfaces, exact, tolerance, cell))
+      if (o.line)
+        if (const auto it = piece_of_strip.find({o.surface, o.strip}); it != piece_of_strip.end())
+          open_line[it->second] += o.length;
+    for (const auto& [i, open] : open_line) {
+      const auto& sl = net.streamlines[i];
+      double length = 0;
+      for (size_t k = 0; k + 1 < sl.polyline.size(); ++k) length += (sl.polyline[k + 1] - sl.polyline[k]).norm();
+      if (!sl.surface.valid() || open < 0.5 * length) continue;
+      for (int g : mo.surfaces[sl.surface.index()].generators) {
+        if (g < 0 || std::count(sl.associated.begin(), sl.associated.end(), g)) continue;
+        // Only where g is touched all along: every foot one ball radius away (else the
+        // strip would not be the sweep of touching vectors).
+        BoundaryLine bl;
+        bl.streamline = i;
+        bl.singularity = sl.singularity;
+        bl.generator = g;
+        bl.partition = sl.partition;
+        bool touched = true;
+        for (size_t k = 0; k < sl.polyline.size() && touched; ++k) {
+          const auto foot = network::closest_on_generator(mo.generators[g], model, exact, sl.polyline[k]);
+          touched = foot && std::abs((*foot - sl.polyline[k]).norm() - sl.radius[k]) <=
+                                0.02 * sl.radius[k] + 0.1 * mo.spacing;
+          if (touched) bl.points.push_back(*foot);
+        }
+        if (!touched) continue;
+        record(std::move(bl), sl.polyline);
+        ++out.closing_strips;
+      }
+    }
+  }
   for (const auto& bl : out.boundary_lines)
     for (const Vec3& x : bl.points)
       out.max_boundary_gap = std::max(out.max_boundary_gap, exact.distance_to_boundary_fast(x) / model.diagonal);
-  out.crossings = find_crossings(out.surfaces, std::max(mo.spacing, model.diagonal / 128));
-  out.open = open_border(out.surfaces, exact, 1e-3 * model.diagonal, std::max(mo.spacing, model.diagonal / 128));
+  out.crossings = find_crossings(out.surfaces, cell);
+  out.open = open_border(out.surfaces, exact, tolerance, cell);
   return out;
 }
 

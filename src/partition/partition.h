@@ -49,6 +49,9 @@ struct Partition {
   /// max over boundary-line points of their distance to the solid's boundary / diagonal
   double max_boundary_gap = 0;
   int missing_feet = 0;                        ///< points of medial lines with no foot on their generator
+  /// Strips added to close a partition surface: a piece projected onto one of its sheet's two
+  /// generators, whose medial line no other strip went on from, also projected onto the other.
+  int closing_strips = 0;
   /// Pairs of partition surfaces that cross: an edge of one's triangles pierces the inside of
   /// the other's (meeting along shared lines, or touching, does not count).
   std::vector<std::pair<int, int>> crossings;

@@ -416,6 +416,14 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
     EXPECT_EQ(open.length, 0) << in << ": surface " << open.worst_surface << " ends " << open.worst << " inside at "
                               << open.worst_at.transpose();
   }
+  // None of those needed a closing strip (a piece projected onto its sheet's second generator
+  // because nothing else went on from its medial line).
+  for (const auto& in : inputs) EXPECT_EQ(network_run(in).run.partition.closing_strips, 0) << in;
+  // On s05o (a cube with a dome) three pieces had their partition surface end at their medial
+  // line (0.36 diagonals of open border); their closing strips close it.
+  const auto& s05o = network_run(test::model_path("hexme/s05o_cube_sphere.step")).run.partition;
+  EXPECT_GT(s05o.closing_strips, 0);
+  EXPECT_EQ(s05o.open.length, 0);
   // The flip prism's Type-1 line gets too few streamlines for its partition surfaces to close.
   EXPECT_GT(network_run("builtin:flip_prism").run.partition.open.length, 0);
 }
