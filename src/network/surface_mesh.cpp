@@ -7,10 +7,6 @@
 
 namespace mhx::network {
 
-namespace {
-
-/// Closest point of triangle (a, b, c) to q, by the region of q's projection (vertex, edge or
-/// inside), from the signs of the barycentric sub-determinants.
 Vec3 closest_on_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, aq = q - a;
   const double d1 = ab.dot(aq), d2 = ac.dot(aq);
@@ -32,7 +28,6 @@ Vec3 closest_on_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3
   return a + ab * (vb / den) + ac * (vc / den);
 }
 
-}  // namespace
 
 SurfaceMesh build_surface_mesh(const medial::MedialObject& mo, MedialSurfaceId sid) {
   const auto& s = mo.surfaces[sid.index()];

@@ -36,6 +36,10 @@ SurfaceMesh build_surface_mesh(const medial::MedialObject& mo, MedialSurfaceId s
 /// \brief Barycentric coordinates of x (projected to the triangle's plane) in triangle t.
 Eigen::Vector3d barycentric(const SurfaceMesh& m, int t, const Vec3& x);
 
+/// \brief Closest point of triangle (a, b, c) to q, by the region of q's projection (vertex,
+/// edge or inside), from the signs of the barycentric sub-determinants.
+Vec3 closest_on_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
+
 /// \brief The closest point of the surface to q (brute force over the triangles).
 SurfacePoint closest_point(const SurfaceMesh& m, const Vec3& q);
 

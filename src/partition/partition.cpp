@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "network/lookup.h"
+#include "network/surface_mesh.h"
 
 namespace mhx::partition {
 
@@ -103,32 +104,6 @@ std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurfa
 
 namespace {
 
-/// Distance from p to triangle abc (closest point by regions, after Ericson's
-/// "Real-Time Collision Detection" §5.1.5).
-double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double den = 1 / (va + vb + vc);
-  return (p - (a + ab * (vb * den) + ac * (vc * den))).norm();
-}
-
-}  // namespace
-
-namespace {
-
 /// A strip border segment that ends inside the solid.
 struct OpenSegment {
   int surface = -1;   ///< partition surface id
@@ -200,7 +175,7 @@ std::vector<OpenSegment> open_segments(const std::vector<PartitionSurface>& surf
     if (const auto it = grid.find(key_of(m)); it != grid.end())
       for (int t : it->second) {
         if (tris[t].strip == sg.strip) continue;
-        d = std::min(d, point_triangle_distance(m, tris[t].v[0], tris[t].v[1], tris[t].v[2]));
+        d = std::min(d, (network::closest_on_triangle(m, tris[t].v[0], tris[t].v[1], tris[t].v[2]) - m).norm());
         if (d <= tolerance) break;
       }
     if (d <= tolerance) continue;
