@@ -253,6 +253,7 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                     {"closing_strips", run.partition.closing_strips},
                     {"crossing_pairs", run.partition.crossings.size()},
                     {"faces", run.partition_faces.size()},
+                    {"planar_faces", run.partition_faces.planar()},
                     {"invalid_faces", run.partition_faces.invalid()},
                     {"skipped_strips", skipped}};
   const auto& ob = run.partition.open;

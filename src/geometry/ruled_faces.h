@@ -30,6 +30,8 @@ class FaceSet {
   int id(std::size_t i) const;
   /// Faces that BRepCheck_Analyzer finds invalid.
   int invalid() const;
+  /// Faces on a plane (the rest are ruled B-spline faces).
+  int planar() const;
   /// Total area (BRepGProp) of the faces.
   double area() const;
   /// Writes the faces as one compound in BREP format. Throws std::runtime_error on failure.
@@ -54,7 +56,9 @@ std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, d
 /// skipped and counted in `skipped`.
 /// When `planar_tol` > 0, the strips of one id whose points all lie within `planar_tol` of one
 /// plane are projected onto it and made planar polygon faces instead (OpenCASCADE intersects
-/// planes analytically; two B-spline faces meeting flat along an edge cost it minutes).
+/// planes analytically; two B-spline faces meeting flat along an edge cost it minutes). Any
+/// other strip that is flat to rounding (a triangle, a quad in a plane of symmetry) is a planar
+/// face as it is.
 FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped = nullptr, double planar_tol = 0);
 
 }  // namespace mhx::geometry

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "geometry/builtin_models.h"
 #include "geometry/geometry.h"
+#include "geometry/ruled_faces.h"
 #include "test_support.h"
 
 using namespace mhx;
@@ -220,4 +221,25 @@ TEST(Geometry, BadInputGivesOneClearLine) {
   expect_input_error("builtin:box:lx=1e9,ly=1e9,lz=1e9", "too large");
   expect_input_error(test::model_path("bad/open_shell.step"), "open shell");
   expect_input_error(test::model_path("bad/two_solids.step"), "2 solids");
+}
+
+// A partition surface that is not planar as a whole keeps its flat strips planar: a strip
+// whose boundary line collapses to a point (where it reaches a convex edge) is a triangle, and
+// a bilinear patch with a collapsed side made the splitter take 30 s on HexMe s02.
+TEST(RuledFaces, FlatStripsOfABentSurfaceArePlanes) {
+  using V = Eigen::Vector3d;
+  RuledStrip triangle{{V(0, 0, 1), V(1, 0, 1)}, {V(1, 0, 0), V(1, 0, 0)}, 0};
+  RuledStrip twisted{{V(0, 0, 1), V(0, 1, 1)}, {V(0, 0, 0), V(0.3, 1, 0)}, 0};
+  RuledStrip flat_quad{{V(0, 0, 1), V(0, -1, 1.2)}, {V(-1, 0, 1), V(-1, -1, 1.2)}, 0};
+  int skipped = -1;
+  const FaceSet faces = make_ruled_faces({triangle, twisted, flat_quad}, &skipped, 1e-3);
+  EXPECT_EQ(skipped, 0);
+  ASSERT_EQ(faces.size(), 3u);
+  EXPECT_EQ(faces.invalid(), 0);
+  EXPECT_EQ(faces.planar(), 2);  // the twisted quad stays a ruled face
+  // Areas: triangle 1/2, flat quad sqrt(1.04), the twisted quad between 1 and its triangles'.
+  EXPECT_GT(faces.area(), 0.5 + std::sqrt(1.04) + 1.0);
+  EXPECT_LT(faces.area(), 0.5 + std::sqrt(1.04) + 1.03);
+  // Without a planar tolerance nothing is made planar.
+  EXPECT_EQ(make_ruled_faces({triangle, twisted, flat_quad}, nullptr, 0).planar(), 0);
 }
