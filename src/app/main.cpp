@@ -119,10 +119,14 @@ int main(int argc, char** argv) {
   run->add_option("--join", run_opts.network.network.join_distance, "join streamlines closer than this x radius")
       ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
+  bool medial_only = false;
+  run->add_flag("--medial-only", medial_only,
+                "no fallback routes (sweep, corner blocks): stop where the medial route's blocks stop");
   run->add_flag("-q,--quiet", quiet, "no progress output");
 
   try {
     app.parse(argc, argv);
+    if (medial_only) run_opts.sweep_fallback = run_opts.corner_fallback = false;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

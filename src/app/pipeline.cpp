@@ -13,6 +13,7 @@
 #include "io/medial_io.h"
 #include "io/network_io.h"
 #include "io/hex_io.h"
+#include "decompose/corner_cuts.h"
 #include "hexmesh/sweep_mesher.h"
 #include "io/output_dir.h"
 #include "medial/validate.h"
@@ -300,6 +301,88 @@ nlohmann::json blocks_report(const decompose::Decomposition& d) {
           {"fuzzy", d.fuzzy}};
 }
 
+/// Splits the solid by `cuts`, classifies the regions and meshes the blocks, into `blocks` and
+/// `mesh` (report keys `blocks`, `time.decompose_s`, `time.hexmesh_s` into `r`). Throws
+/// StageError("decompose") when the split fails or a region is not a block, and the mesher's
+/// StageError("hexmesh"); `blocks` then holds the regions, to be looked at.
+void split_and_mesh(const MedialRun& medial, const geometry::FaceSet& cuts, const RunOptions& options,
+                    const Context& ctx, decompose::Decomposition& blocks, std::optional<hexmesh::BlockMesh>& mesh,
+                    nlohmann::json& r) {
+  Stopwatch t_dec;
+  blocks = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
+  const double before = r.contains("time") && r["time"].contains("decompose_s") ? r["time"]["decompose_s"].get<double>() : 0;
+  r["time"]["decompose_s"] = before + t_dec.seconds();  // after the open-border check's
+  const auto& d = blocks;
+  r["blocks"] = blocks_report(d);
+  if (!d.problem.empty()) throw StageError("decompose", d.problem);
+  // Regions that are neither mappable nor swept are the decomposition's failure, not the
+  // mesher's: it names the first and how many there are.
+  if (const int other = d.count(decompose::BlockKind::Other); other > 0) {
+    const auto& b = *std::find_if(d.blocks.begin(), d.blocks.end(),
+                                  [](const decompose::Block& x) { return x.kind == decompose::BlockKind::Other; });
+    throw StageError("decompose", "region " + std::to_string(b.id.value) + " is not a block (" + b.why + "); " +
+                                      std::to_string(other) + " of " + std::to_string(d.blocks.size()) +
+                                      " regions are neither mappable nor swept");
+  }
+  Stopwatch t_mesh;
+  mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
+  r["time"]["hexmesh_s"] = t_mesh.seconds();
+}
+
+/// After the route's decomposition or meshing failed with `e`: the sweep route (a 2.5D part, or
+/// one sweep), else the corner split (a convex polyhedron with three faces at every corner).
+/// True when one of them meshed the solid into `run`; the report says which and why each
+/// other one does not apply (`sweep.why_not`, `corners.why_not` or `corners.failed`).
+bool mesh_by_fallback(PipelineRun& run, const StageError& e, const RunOptions& options, const Context& ctx) {
+  const auto& medial = run.network.fields.medial;
+  nlohmann::json& r = run.report();
+  const std::string route = run.medial_route ? "medial" : "axis O-grid";
+  if (!options.sweep_fallback) return false;
+  Stopwatch t_sweep;
+  ctx.report("sweep", 0);
+  std::string why_not;
+  if (auto swept = hexmesh::sweep_mesh(medial.solid, medial.boundary, options.mesh, why_not, ctx)) {
+    ctx.info(std::string("the decomposition failed (") + e.what() + "); swept instead");
+    r["time"]["sweep_s"] = t_sweep.seconds();
+    r["route"] = route + ", then sweep";
+    r["sweep"] = {{"because", e.what()},
+                  {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},
+                  {"levels", swept->levels},
+                  {"cells", swept->cells}};
+    run.blocks = std::move(swept->blocks);
+    run.mesh = std::move(swept->mesh);
+    r["blocks"] = blocks_report(run.blocks);
+    return true;
+  }
+  r["sweep"] = {{"why_not", why_not}};
+  if (!options.corner_fallback) return false;
+  std::string corner_why;
+  const auto cuts = decompose::corner_cuts(medial.boundary, corner_why);
+  if (!cuts) {
+    r["corners"] = {{"why_not", corner_why}};
+    return false;
+  }
+  ctx.report("corners", 0);
+  Stopwatch t_corners;
+  decompose::Decomposition blocks;
+  std::optional<hexmesh::BlockMesh> mesh;
+  nlohmann::json cr = nlohmann::json::object();
+  try {
+    split_and_mesh(medial, *cuts, options, ctx, blocks, mesh, cr);
+  } catch (const StageError& failed) {
+    r["corners"] = {{"failed", failed.what()}};
+    return false;
+  }
+  ctx.info(std::string("the decomposition failed (") + e.what() + "); split at the corners instead");
+  r["time"]["corners_s"] = t_corners.seconds();
+  r["route"] = route + ", then corner blocks";
+  r["corners"] = {{"because", e.what()}, {"cut_faces", cuts->size()}};
+  r["blocks"] = cr.at("blocks");
+  run.blocks = std::move(blocks);
+  run.mesh = std::move(mesh);
+  return true;
+}
+
 }  // namespace
 
 PipelineRun run_pipeline(const std::string& input, const RunOptions& options, const Context& ctx) {
@@ -339,45 +422,9 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
             << " diagonals of partition border end so), so the partition surfaces cannot close the regions; not split";
         throw StageError("decompose", msg.str());
       }
-      run.blocks = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
-      r["time"]["decompose_s"] = t_dec.seconds();
-      const auto& d = run.blocks;
-      r["blocks"] = blocks_report(d);
-      if (!d.problem.empty()) throw StageError("decompose", d.problem);
-      // Regions that are neither mappable nor swept are the decomposition's failure, not the
-      // mesher's: it names the first and how many there are.
-      if (const int other = d.count(decompose::BlockKind::Other); other > 0) {
-        const auto& b = *std::find_if(d.blocks.begin(), d.blocks.end(),
-                                      [](const decompose::Block& x) { return x.kind == decompose::BlockKind::Other; });
-        throw StageError("decompose", "region " + std::to_string(b.id.value) + " is not a block (" + b.why + "); " +
-                                          std::to_string(other) + " of " + std::to_string(d.blocks.size()) +
-                                          " regions are neither mappable nor swept");
-      }
-      Stopwatch t_mesh;
-      run.mesh = hexmesh::mesh_blocks(d, medial.boundary.diagonal, options.mesh, ctx);
-      r["time"]["hexmesh_s"] = t_mesh.seconds();
+      split_and_mesh(medial, cuts, options, ctx, run.blocks, run.mesh, r);
     } catch (const StageError& e) {
-      // A 2.5D part whose decomposition failed, or whose blocks the block mesher cannot mesh
-      // (swept ones), is still a stack of prisms: the sweep route.
-      if ((e.stage != "decompose" && e.stage != "hexmesh") || !options.sweep_fallback) throw;
-      Stopwatch t_sweep;
-      ctx.report("sweep", 0);
-      std::string why_not;
-      auto swept = hexmesh::sweep_mesh(medial.solid, medial.boundary, options.mesh, why_not, ctx);
-      if (!swept) {
-        r["sweep"] = {{"why_not", why_not}};
-        throw;
-      }
-      ctx.info(std::string("the decomposition failed (") + e.what() + "); swept instead");
-      r["time"]["sweep_s"] = t_sweep.seconds();
-      r["route"] = std::string(run.medial_route ? "medial" : "axis O-grid") + ", then sweep";
-      r["sweep"] = {{"because", e.what()},
-                    {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},
-                    {"levels", swept->levels},
-                    {"cells", swept->cells}};
-      run.blocks = std::move(swept->blocks);
-      run.mesh = std::move(swept->mesh);
-      r["blocks"] = blocks_report(run.blocks);
+      if ((e.stage != "decompose" && e.stage != "hexmesh") || !mesh_by_fallback(run, e, options, ctx)) throw;
     }
     Stopwatch t_quality;
     ctx.report("quality", 0);

@@ -116,6 +116,9 @@ struct RunOptions {
   /// When the decomposition fails on a 2.5D part, mesh it by the sweep route instead
   /// (hexmesh/sweep_mesher.h).
   bool sweep_fallback = true;
+  /// When the sweep route does not apply either, split a convex polyhedron with three faces at
+  /// every corner into one block per corner (decompose/corner_cuts.h).
+  bool corner_fallback = true;
   /// Split only partition surfaces that can close regions: when some end inside the solid
   /// (`partition.open_border`), the split cannot give blocks, and is skipped (it can take
   /// minutes on curved parts) with a decompose error naming the surface.

@@ -176,12 +176,13 @@ TEST(Cli, RunWritesBlocksMeshAndReportKeys) {
   EXPECT_NE(run("run builtin:l_bracket -q --msh-version 3 -o " + again.string()).code, 0);
 }
 
-// A model stage 7 cannot decompose yet (HexMe s04o, a tetrahedron: no partition surface cuts
-// it, and it is no sweep): one line naming the stage and the region, exit 4, the earlier
-// stages' files kept.
+// A model the medial route cannot decompose yet (HexMe s04o, a tetrahedron: no partition
+// surface cuts it), with the fallback routes off: one line naming the stage and the region,
+// exit 4, the earlier stages' files kept.
 TEST(Cli, RunThatCannotDecomposeSaysWhereAndKeepsEarlierStages) {
   const fs::path out = fresh_dir("run_tet");
-  const Result r = run("run " + std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s04o_tetrahedron.step -o " + out.string());
+  const Result r = run("run " + std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s04o_tetrahedron.step --medial-only -o " +
+                       out.string());
   EXPECT_EQ(r.code, 4);
   const auto lines = error_lines(r.err);
   ASSERT_EQ(lines.size(), 1u) << r.err;

@@ -10,21 +10,28 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <set>
 
 #include "core/error.h"
+#include "decompose/corner_cuts.h"
+#include "geometry/geometry.h"
 #include "test_support.h"
 
 using namespace mhx;
 
 namespace {
 
-const app::PipelineRun& pipeline_run(const std::string& input) {
-  static std::map<std::string, std::unique_ptr<app::PipelineRun>> cache;
-  auto it = cache.find(input);
+/// The whole pipeline on `input` (cached); `fallbacks` false: the medial route alone.
+const app::PipelineRun& pipeline_run(const std::string& input, bool fallbacks = true) {
+  static std::map<std::pair<std::string, bool>, std::unique_ptr<app::PipelineRun>> cache;
+  auto it = cache.find({input, fallbacks});
   if (it == cache.end()) {
     app::RunOptions opt;
     opt.network.fields.medial.check_stride = 50;
-    it = cache.emplace(input, std::make_unique<app::PipelineRun>(app::run_pipeline(input, opt, {}))).first;
+    opt.sweep_fallback = opt.corner_fallback = fallbacks;
+    it = cache.emplace(std::make_pair(input, fallbacks),
+                       std::make_unique<app::PipelineRun>(app::run_pipeline(input, opt, {})))
+             .first;
   }
   return *it->second;
 }
@@ -52,6 +59,8 @@ std::vector<Case> meshed_cases() {
           {test::model_path("hexme/s01o_cube.step"), 0.3, 0},
           {test::model_path("hexme/s02o_prism.step"), 0.3, 0},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0},
+          {test::model_path("hexme/s04o_tetrahedron.step"), 0.3, 0},
+          {test::model_path("hexme/s06o_dodecahedron.step"), 0.3, 0},
           {test::model_path("hexme/s07o_notch.step"), 0.3, 0},
           {test::model_path("hexme/s11o_cube_cyl.step"), 0.3, 0},
           {test::model_path("hexme/s15o_cylinder.step"), 0.3, 0},
@@ -108,14 +117,14 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
                            return n;
                          });
 
-// The models stage 7 cannot do yet, each with the stage and reason it stops at: the pipeline
-// ends with that message, not with a wrong mesh. A ratchet: when one of them starts to work,
-// move it to the list above.
+// The models the medial route cannot do yet, each with the stage and reason it stops at: the
+// pipeline ends with that message, not with a wrong mesh. A ratchet: when one of them starts to
+// work, move it to the list above.
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
       {test::model_path("hexme/s04o_tetrahedron.step"), "decompose: region 0 is not a block"}};
   for (const auto& [input, why] : gaps) {
-    const auto& run = pipeline_run(input);
+    const auto& run = pipeline_run(input, false);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
     if (run.mesh) {  // a mesh kept to be looked at must be one the checks reject
       EXPECT_GT(run.quality.inverted + run.quality.nonconformal_faces, 0) << input;
@@ -227,13 +236,63 @@ TEST(HexMeshSweepRoute, FlipPrismIsSweptAfterTheMedialRouteFails) {
   EXPECT_EQ(r.at("sweep").at("cells"), 1);
 }
 
-// A model that is no sweep keeps the medial route's reason, and says why it was not swept.
-TEST(HexMeshSweepRoute, TetrahedronIsNotSweptEither) {
-  const auto& run = pipeline_run(test::model_path("hexme/s04o_tetrahedron.step"));
-  EXPECT_FALSE(run.failure.empty());
-  const auto& r = run.network.fields.medial.report;
-  ASSERT_TRUE(r.contains("sweep"));
-  EXPECT_NE(r.at("sweep").at("why_not").get<std::string>().find("nor is it one sweep"), std::string::npos);
+// A convex polyhedron with three faces at every corner that is no sweep (HexMe s04o, a
+// tetrahedron, and s06o, a dodecahedron: the medial route finds no singularity on them, and
+// leaves one region) is split at its corners: one mappable block per corner, each holding its
+// corner, and the report says why the medial and sweep routes did not do it.
+TEST(HexMeshCornerRoute, PolyhedraAreOneBlockPerCorner) {
+  for (const char* m : {"hexme/s04o_tetrahedron.step", "hexme/s06o_dodecahedron.step"}) {
+    const auto& run = pipeline_run(test::model_path(m));
+    ASSERT_TRUE(run.failure.empty()) << m << ": " << run.failure;
+    const auto& r = run.network.fields.medial.report;
+    EXPECT_EQ(r.at("route"), "medial, then corner blocks") << m;
+    EXPECT_NE(r.at("sweep").at("why_not").get<std::string>().find("nor is it one sweep"), std::string::npos) << m;
+    EXPECT_EQ(r.at("corners").at("because").get<std::string>().rfind("decompose: region 0 is not a block", 0), 0u)
+        << m;
+    const auto& boundary = run.network.fields.medial.boundary;
+    EXPECT_EQ(r.at("corners").at("cut_faces").get<size_t>(), boundary.edges.size()) << m;
+    ASSERT_EQ(run.blocks.blocks.size(), boundary.vertices.size()) << m;
+    EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), static_cast<int>(boundary.vertices.size())) << m;
+    // Each block holds one corner: the one nearest its centroid, a different one for each.
+    std::set<size_t> nearest;
+    for (const auto& b : run.blocks.blocks) {
+      size_t best = 0;
+      for (size_t v = 1; v < boundary.vertices.size(); ++v)
+        if ((boundary.vertices[v].point - b.centroid).norm() < (boundary.vertices[best].point - b.centroid).norm())
+          best = v;
+      nearest.insert(best);
+    }
+    EXPECT_EQ(nearest.size(), boundary.vertices.size()) << m;
+    // Corners of 60° (the tetrahedron's faces) and 108° (the dodecahedron's) bound the worst hex.
+    EXPECT_GE(run.quality.min_scaled_jacobian, 0.68) << m;
+  }
+}
+
+// The corner split on a box is its eight octants; solids it does not apply to say why.
+TEST(CornerCuts, BoxIsEightOctantsAndOthersSayWhyNot) {
+  const auto solid = geometry::load_solid("builtin:box");
+  const auto boundary = geometry::build_boundary_model(solid);
+  std::string why;
+  const auto cuts = decompose::corner_cuts(boundary, why);
+  ASSERT_TRUE(cuts) << why;
+  EXPECT_EQ(cuts->size(), 12u);
+  EXPECT_EQ(cuts->planar(), 12);  // each on a plane of symmetry
+  const auto d = decompose::decompose_solid(solid, boundary, *cuts, {});
+  EXPECT_TRUE(d.problem.empty()) << d.problem;
+  ASSERT_EQ(d.blocks.size(), 8u);
+  for (const auto& b : d.blocks) {
+    EXPECT_EQ(b.kind, decompose::BlockKind::Mappable);
+    EXPECT_NEAR(b.volume, boundary.volume / 8, 2e-3 * boundary.volume);
+  }
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"builtin:l_bracket", "is not a convex edge"},
+      {"builtin:plate_holes", "is not a planar polygon without holes"},
+      {"builtin:half_disc", "is not a planar polygon without holes"}};
+  for (const auto& [spec, reason] : refused) {
+    std::string why_not;
+    EXPECT_FALSE(decompose::corner_cuts(geometry::build_boundary_model(geometry::load_solid(spec)), why_not)) << spec;
+    EXPECT_NE(why_not.find(reason), std::string::npos) << spec << ": " << why_not;
+  }
 }
 
 // The long triangular prism's three blocks have 60° and 120° corners, which transfinite
