@@ -93,10 +93,12 @@ int main(int argc, char** argv) {
               "builtin:short_prism:n=5",   "builtin:long_prism", "builtin:plate_boss", "builtin:l_bracket",
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s02o_prism.step",
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s03o_pentagon.step",
-              // The other routes: O-grid (degenerate medial object), then sweep.
+              // The other routes: O-grid (degenerate medial object), sweep, corner blocks.
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s11o_cube_cyl.step",
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s15o_cylinder.step",
-              std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s07o_notch.step", "builtin:flip_prism"};
+              std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s07o_notch.step", "builtin:flip_prism",
+              std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s04o_tetrahedron.step",
+              std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s06o_dodecahedron.step"};
   std::printf("| model | medialhex hexes | min / avg SJ | time | Gmsh subdivision hexes | min / avg SJ | time |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const auto& input : inputs) {
