@@ -222,7 +222,44 @@ SurfaceCrossField compute_surface_cross_field(const medial::MedialObject& mo, Me
       f.failure = "the Laplace system could not be factored";
       return f;
     }
-    const Eigen::VectorXd x = solver.solve(rhs);
+    Eigen::VectorXd x = solver.solve(rhs);
+    // The harmonic u has its zeros where the boundary data make it small, not where the
+    // singularities of a smooth cross field belong: on a disc it is r^4 e^{4i phi}, one zero
+    // of order 4 at the centre, which the mesh splits into four close ones. Diffusion and
+    // renormalisation steps (u <- (M + tau K)^-1 (M u / |u| + tau b), M the lumped areas, b the
+    // fixed border's part) move them apart towards the Ginzburg-Landau minimiser's places (the
+    // scheme of Viertel & Osting 2019).
+    if (params.diffusion_steps > 0) {
+      std::vector<double> mass(nfree, 0.0);
+      double area = 0, edge = 0;
+      for (const auto& t : tris) {
+        const double a = 0.5 * (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0])).norm();
+        area += a;
+        for (int k = 0; k < 3; ++k)
+          if (slot[t[k]] >= 0) mass[slot[t[k]]] += a / 3;
+      }
+      for (const auto& [e, w] : weight) edge += (pos(e.first) - pos(e.second)).norm() / static_cast<double>(weight.size());
+      Eigen::SparseMatrix<double> M(2 * nfree, 2 * nfree);
+      {
+        std::vector<Eigen::Triplet<double>> mt;
+        for (int k = 0; k < nfree; ++k) mt.emplace_back(2 * k, 2 * k, mass[k]), mt.emplace_back(2 * k + 1, 2 * k + 1, mass[k]);
+        M.setFromTriplets(mt.begin(), mt.end());
+      }
+      // One diffusion time (one factorisation), a fraction of the surface's area: a diffusion
+      // length of 7 % of its size at the default, and at least two edges.
+      const double tau = std::max(params.diffusion_area * area, 4 * edge * edge);
+      {
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> step(M + tau * A);
+        for (int it = 0; it < params.diffusion_steps && step.info() == Eigen::Success; ++it) {
+          Eigen::VectorXd un = x;
+          for (int k = 0; k < nfree; ++k) {
+            const double len = std::hypot(x[2 * k], x[2 * k + 1]);
+            if (len > 0) un[2 * k] /= len, un[2 * k + 1] /= len;
+          }
+          x = step.solve(M * un + tau * rhs);
+        }
+      }
+    }
     for (int i = 0; i < nv; ++i)
       if (slot[i] >= 0) f.theta[i] = 0.25 * std::atan2(x[2 * slot[i] + 1], x[2 * slot[i]]);
   }

@@ -20,6 +20,11 @@ struct CrossFieldParams {
   /// Relative weight of a tiny diagonal term keeping the system definite where a free region
   /// touches no fixed vertex.
   double regularisation = 1e-9;
+  /// Diffusion and renormalisation steps after the harmonic solve (0: the harmonic field
+  /// alone), at the diffusion time `diffusion_area` × the surface's area (at least
+  /// (2 mean edges)²).
+  int diffusion_steps = 2;
+  double diffusion_area = 0.005;
   /// Worker threads (surfaces are independent; the result does not depend on this).
   int threads = 2;
 };

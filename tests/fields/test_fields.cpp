@@ -370,3 +370,46 @@ TEST(CrossField, BorderThroughOneVertexTwice) {
   for (char c : f.fixed) fixed += c;
   EXPECT_EQ(fixed, 1);
 }
+
+// The harmonic cross field of a disc's mid-surface has one zero of order 4 at the centre (the
+// boundary data are r^4 e^{4i phi}'s), which the mesh splits into four close singularities:
+// blocks around a tiny central one. The diffusion steps move the four out, keeping their count
+// and their signs.
+TEST(CrossField, DiffusionStepsSpreadTheDiscsSingularities) {
+  const auto& run = fields_run("builtin:disc");
+  const auto& mo = run.medial.medial;
+  // Mean distance from the disc's axis of the singular triangles, and their index sum.
+  auto spread = [&](const crossfield::SurfaceCrossField& f, MedialSurfaceId sid, int& sum, int& count) {
+    const auto& s = mo.surfaces[sid.index()];
+    double total = 0;
+    sum = count = 0;
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
+      if (f.index[t] == 0) continue;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) c += mo.points[s.points[s.triangles[t][k]]].position / 3;
+      total += std::hypot(c.x(), c.y());
+      sum += f.index[t];
+      ++count;
+    }
+    return count > 0 ? total / count : 0.0;
+  };
+  int mid = -1;
+  for (size_t s = 0; s < run.crossfield.surfaces.size(); ++s) {
+    int sum = 0, count = 0;
+    spread(run.crossfield.surfaces[s], MedialSurfaceId(static_cast<int>(s)), sum, count);
+    if (count == 4) mid = static_cast<int>(s);
+  }
+  ASSERT_GE(mid, 0) << "no surface with four singular triangles";
+  crossfield::CrossFieldParams harmonic;
+  harmonic.diffusion_steps = 0;
+  const auto h = crossfield::compute_surface_cross_field(mo, MedialSurfaceId(mid), run.frames, harmonic);
+  int sum_d = 0, count_d = 0, sum_h = 0, count_h = 0;
+  const double r_d = spread(run.crossfield.surfaces[mid], MedialSurfaceId(mid), sum_d, count_d);
+  const double r_h = spread(h, MedialSurfaceId(mid), sum_h, count_h);
+  EXPECT_EQ(count_h, 4);
+  EXPECT_EQ(sum_h, sum_d);
+  EXPECT_EQ(sum_d, 4);  // four +1/4 points: Poincaré–Hopf on a disc aligned to its rim
+  const double radius = 0.5 * run.medial.boundary.bbox.sizes().x();
+  EXPECT_LT(r_h, 0.15 * radius);
+  EXPECT_GT(r_d, 2 * r_h);
+}

@@ -343,11 +343,16 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
   EXPECT_EQ(run.network.fields.singularities.lines.size(), 4u);
   EXPECT_EQ(run.blocks.blocks.size(), 5u);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 5);
-  // The central block is the small one.
   std::vector<double> v;
   for (const auto& b : run.blocks.blocks) v.push_back(b.volume);
   std::sort(v.begin(), v.end());
-  EXPECT_LT(v[0], 0.1 * v[1]);
+  // The central block is the smallest, but no sliver: the harmonic cross field put the four
+  // singularities at a tenth of the radius (a central block of 1/40 of the others, hexes of
+  // 0.44); the diffusion steps move them out. The four around it are alike (the disc's
+  // symmetry, up to the sampling).
+  EXPECT_GT(v[0], 0.1 * v[1]);
+  EXPECT_LT(v[4], 1.1 * v[1]);
+  EXPECT_GE(run.quality.min_scaled_jacobian, 0.68);
 }
 
 namespace {
