@@ -302,29 +302,6 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
       ++skip;
       continue;
     }
-    // A strip that is flat to rounding (a triangle where it reaches a convex edge, a quad in
-    // a plane of symmetry) is a plane: the splitter is slow and erratic on bilinear patches
-    // with a collapsed side.
-    if (planar_tol > 0) {
-      std::vector<Eigen::Vector3d> pts(s.a);
-      pts.insert(pts.end(), s.b.begin(), s.b.end());
-      const double flat = 1e-9 + 1e-6 * planar_tol;
-      if (pts.size() >= 3) {
-        const auto [c, n, dev] = fit_plane(pts);
-        if (dev <= flat) {
-          TopoDS_Face f;
-          try {
-            f = planar_strip(s, c, n, flat);
-          } catch (const Standard_Failure&) {
-          }
-          if (!f.IsNull()) {
-            impl->faces.push_back(f);
-            impl->ids.push_back(s.id);
-            continue;
-          }
-        }
-      }
-    }
     // Both curves take the medial line's chord-length parameters, so that the rulings join
     // corresponding points (a boundary line may stand still where the medial line moves).
     double length = 0;

@@ -56,9 +56,7 @@ std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, d
 /// skipped and counted in `skipped`.
 /// When `planar_tol` > 0, the strips of one id whose points all lie within `planar_tol` of one
 /// plane are projected onto it and made planar polygon faces instead (OpenCASCADE intersects
-/// planes analytically; two B-spline faces meeting flat along an edge cost it minutes). Any
-/// other strip that is flat to rounding (a triangle, a quad in a plane of symmetry) is a planar
-/// face as it is.
+/// planes analytically; two B-spline faces meeting flat along an edge cost it minutes).
 FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped = nullptr, double planar_tol = 0);
 
 }  // namespace mhx::geometry

@@ -223,23 +223,26 @@ TEST(Geometry, BadInputGivesOneClearLine) {
   expect_input_error(test::model_path("bad/two_solids.step"), "2 solids");
 }
 
-// A partition surface that is not planar as a whole keeps its flat strips planar: a strip
-// whose boundary line collapses to a point (where it reaches a convex edge) is a triangle, and
-// a bilinear patch with a collapsed side made the splitter take 30 s on HexMe s02.
-TEST(RuledFaces, FlatStripsOfABentSurfaceArePlanes) {
+// The strips of one id that lie on one plane become planar faces, all or none: a bent
+// surface's strips all stay ruled, even its flat ones. (Making those planar one by one cut
+// HexMe s02's split from 28 s to 0.2 s, but left s03's blocks meshing with inverted hexes at
+// diagonal / 50 before smoothing; see the README.)
+TEST(RuledFaces, PlanarFacesAllOrNoneOfAnId) {
   using V = Eigen::Vector3d;
-  RuledStrip triangle{{V(0, 0, 1), V(1, 0, 1)}, {V(1, 0, 0), V(1, 0, 0)}, 0};
-  RuledStrip twisted{{V(0, 0, 1), V(0, 1, 1)}, {V(0, 0, 0), V(0.3, 1, 0)}, 0};
-  RuledStrip flat_quad{{V(0, 0, 1), V(0, -1, 1.2)}, {V(-1, 0, 1), V(-1, -1, 1.2)}, 0};
+  const RuledStrip triangle{{V(0, 0, 1), V(1, 0, 0)}, {V(1, 0, 1), V(1, 0, 0)}, 0};  // collapsed end
+  const RuledStrip twisted{{V(0, 0, 1), V(0, 1, 1)}, {V(0, 0, 0), V(0.3, 1, 0)}, 0};
+  const RuledStrip flat_quad{{V(0, 0, 1), V(0, 0, 2)}, {V(1, 0, 1), V(1, 0, 2)}, 0};
   int skipped = -1;
-  const FaceSet faces = make_ruled_faces({triangle, twisted, flat_quad}, &skipped, 1e-3);
+  const FaceSet bent = make_ruled_faces({triangle, twisted, flat_quad}, &skipped, 1e-3);
   EXPECT_EQ(skipped, 0);
-  ASSERT_EQ(faces.size(), 3u);
-  EXPECT_EQ(faces.invalid(), 0);
-  EXPECT_EQ(faces.planar(), 2);  // the twisted quad stays a ruled face
-  // Areas: triangle 1/2, flat quad sqrt(1.04), the twisted quad between 1 and its triangles'.
-  EXPECT_GT(faces.area(), 0.5 + std::sqrt(1.04) + 1.0);
-  EXPECT_LT(faces.area(), 0.5 + std::sqrt(1.04) + 1.03);
-  // Without a planar tolerance nothing is made planar.
-  EXPECT_EQ(make_ruled_faces({triangle, twisted, flat_quad}, nullptr, 0).planar(), 0);
+  ASSERT_EQ(bent.size(), 3u);
+  EXPECT_EQ(bent.invalid(), 0);
+  EXPECT_EQ(bent.planar(), 0);
+  // The triangle and the quad on y = 0 as one id: both planar, with the same area.
+  RuledStrip t2 = triangle, q2 = flat_quad;
+  t2.id = q2.id = 1;
+  const FaceSet flat = make_ruled_faces({t2, q2}, nullptr, 1e-3);
+  EXPECT_EQ(flat.planar(), 2);
+  EXPECT_NEAR(flat.area(), 0.5 + 1.0, 1e-9);
+  EXPECT_EQ(make_ruled_faces({t2, q2}, nullptr, 0).planar(), 0);
 }
