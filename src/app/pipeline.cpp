@@ -422,6 +422,13 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
             << " diagonals of partition border end so), so the partition surfaces cannot close the regions; not split";
         throw StageError("decompose", msg.str());
       }
+      if (const auto& x = run.network.partition.crossings; run.medial_route && options.skip_open_partitions && !x.empty()) {
+        r["time"]["decompose_s"] = t_dec.seconds();
+        throw StageError("decompose", "partition surfaces " + std::to_string(x.front().first) + " and " +
+                                          std::to_string(x.front().second) + " cross without sharing a line (" +
+                                          std::to_string(x.size()) +
+                                          " such pairs), so the regions they cut are not blocks; not split");
+      }
       split_and_mesh(medial, cuts, options, ctx, run.blocks, run.mesh, r);
     } catch (const StageError& e) {
       if ((e.stage != "decompose" && e.stage != "hexmesh") || !mesh_by_fallback(run, e, options, ctx)) throw;

@@ -120,8 +120,9 @@ struct RunOptions {
   /// every corner into one block per corner (decompose/corner_cuts.h).
   bool corner_fallback = true;
   /// Split only partition surfaces that can close regions: when some end inside the solid
-  /// (`partition.open_border`), the split cannot give blocks, and is skipped (it can take
-  /// minutes on curved parts) with a decompose error naming the surface.
+  /// (`partition.open_border`) or two cross without sharing a line (`partition.crossings`),
+  /// the split cannot give blocks, and is skipped (it can take minutes on curved parts) with a
+  /// decompose error naming the surfaces.
   bool skip_open_partitions = true;
 };
 

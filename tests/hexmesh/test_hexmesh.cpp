@@ -122,7 +122,10 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
 // work, move it to the list above.
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
-      {test::model_path("hexme/s04o_tetrahedron.step"), "decompose: region 0 is not a block"}};
+      {test::model_path("hexme/s04o_tetrahedron.step"), "decompose: region 0 is not a block"},
+      // Its partition surfaces close (no open border) but cross each other: the split, which
+      // took 40 s to leave two invalid regions, is not tried.
+      {test::model_path("hexme/s05o_cube_sphere.step"), "decompose: partition surfaces"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input, false);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
