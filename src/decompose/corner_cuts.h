@@ -1,9 +1,10 @@
 // Stage 7 where neither the medial route nor the sweep route gives blocks, on a convex
 // polyhedron whose every corner joins three faces (a tetrahedron, a dodecahedron): one hex
 // block per corner, the classic split of such a solid about its centre. Its singular lines run
-// from the centre to the faces' centres, along touching vectors of the medial vertex, and no
-// cross field on a medial surface or frame on a medial edge sees them (the medial route finds
-// no singularity on these solids). Uses the boundary model only; the faces are ruled strips.
+// from the centre to the faces' centres (on a regular solid, along the touching vectors of its
+// medial vertex), and no cross field on a medial surface or frame on a medial edge sees them:
+// the medial route finds no singularity on these solids. Uses the boundary model only; the
+// faces are ruled strips.
 #pragma once
 #include <optional>
 #include <string>
