@@ -238,7 +238,7 @@ TEST(RuledFaces, PlanarFacesAllOrNoneOfAnId) {
   ASSERT_EQ(bent.size(), 3u);
   EXPECT_EQ(bent.invalid(), 0);
   EXPECT_EQ(bent.planar(), 0);
-  // The triangle and the quad on y = 0 as one id: both planar, with the same area.
+  // The triangle and the quad on y = 0 as one id: both planar, their areas adding up.
   RuledStrip t2 = triangle, q2 = flat_quad;
   t2.id = q2.id = 1;
   const FaceSet flat = make_ruled_faces({t2, q2}, nullptr, 1e-3);
