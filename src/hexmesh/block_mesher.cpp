@@ -1,9 +1,15 @@
 // Structured hex meshing of logical cubes: each chain of edges is divided by arc length into the
 // number of intervals of its class (opposite edges of every block side are one class), each
 // side is a Coons patch of its four chains projected onto its faces, each block's inside a
-// transfinite interpolation of its six sides. Chains and sides are meshed once and shared by
-// the blocks on both sides, so the mesh is conformal.
+// transfinite interpolation of its six sides. A straight swept block is a prism over a quad
+// mesh of its source face. Chains and sides are meshed once and shared by the blocks on both
+// sides, so the mesh is conformal.
 #include <BRepAdaptor_Curve.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepTools.hxx>
+#include <BRepTools_WireExplorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopoDS_Wire.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Tool.hxx>
 #include <GCPnts_AbscissaPoint.hxx>
@@ -24,6 +30,7 @@
 #include "decompose/block_topology.h"
 #include "decompose/occ_blocks.h"
 #include "hexmesh/block_mesher.h"
+#include "hexmesh/gmsh_session.h"
 #include "hexmesh/smooth.h"
 
 namespace mhx::hexmesh {
@@ -169,20 +176,143 @@ struct SideNodes {
   int at(int i, int j) const { return nodes[static_cast<size_t>(j) * (n1 + 1) + i]; }
 };
 
+/// A swept block that is a straight extrusion: an n-gon source face, its copy moved by `shift`
+/// as the target, and one four-edged side face per source edge.
+struct Prism {
+  TopoDS_Face source, target;
+  std::vector<TopoDS_Vertex> v, w;  ///< source corners in the wire's order, and the target corner each goes to
+  std::vector<Chain> a, b, lat;     ///< a[k]: v[k] → v[k+1]; b[k]: w[k] → w[k+1]; lat[k]: v[k] → w[k]
+  std::vector<TopoDS_Face> sides;   ///< sides[k] holds a[k] and b[k]
+  Vec3 shift = Vec3::Zero();
+};
+
+/// The prism of a swept region, or nullopt with the reason in `why`: planar source and target
+/// faces with n edges each, n side faces of four edges, straight parallel edges between them.
+std::optional<Prism> prism_topology(const TopoDS_Solid& solid, double tol, std::string& why) {
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(solid, TopAbs_FACE, faces);
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces, vertex_edges;
+  TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_VERTEX, TopAbs_EDGE, vertex_edges);
+  auto edges_of = [](const TopoDS_Shape& f) {
+    TopTools_IndexedMapOfShape m;
+    TopExp::MapShapes(f, TopAbs_EDGE, m);
+    return m;
+  };
+  const int nf = faces.Extent();
+  for (int si = 1; si <= nf; ++si)
+    for (int ti = 1; ti <= nf; ++ti) {
+      if (si == ti) continue;
+      const TopoDS_Face src = TopoDS::Face(faces(si)), tgt = TopoDS::Face(faces(ti));
+      const auto es = edges_of(src), et = edges_of(tgt);
+      if (es.Extent() != et.Extent() || nf != es.Extent() + 2) continue;
+      if (BRepAdaptor_Surface(src).GetType() != GeomAbs_Plane) continue;
+      Prism p;
+      p.source = src;
+      p.target = tgt;
+      bool ok = true;
+      for (BRepTools_WireExplorer wx(BRepTools::OuterWire(src), src); wx.More() && ok; wx.Next()) {
+        const TopoDS_Edge e = wx.Current();
+        const TopoDS_Vertex v0 = wx.CurrentVertex();
+        TopoDS_Vertex e0, e1;
+        TopExp::Vertices(e, e0, e1);
+        const TopoDS_Vertex v1 = e0.IsSame(v0) ? e1 : e0;
+        p.v.push_back(v0);
+        p.a.push_back({v0, v1, {e}});
+        // The side face across e, of four edges.
+        const auto& around = edge_faces.FindFromKey(e);
+        TopoDS_Face side;
+        for (const auto& f : around)
+          if (!f.IsSame(src)) side = TopoDS::Face(f);
+        ok = !side.IsNull() && edges_of(side).Extent() == 4;
+        if (ok) p.sides.push_back(side);
+      }
+      const size_t n = p.v.size();
+      if (!ok || static_cast<int>(n) != es.Extent()) continue;
+      // Each corner's lateral edge (in neither cap) and the target corner it leads to.
+      for (size_t k = 0; k < n && ok; ++k) {
+        int found = 0;
+        for (const auto& e : vertex_edges.FindFromKey(p.v[k])) {
+          if (es.Contains(e) || et.Contains(e)) continue;
+          TopoDS_Vertex e0, e1;
+          TopExp::Vertices(TopoDS::Edge(e), e0, e1);
+          const TopoDS_Vertex w = e0.IsSame(p.v[k]) ? e1 : e0;
+          p.w.push_back(w);
+          p.lat.push_back({p.v[k], w, {TopoDS::Edge(e)}});
+          ++found;
+        }
+        ok = found == 1;
+      }
+      if (!ok) continue;
+      // The target's edge between consecutive target corners.
+      for (size_t k = 0; k < n && ok; ++k) {
+        const TopoDS_Vertex &w0 = p.w[k], &w1 = p.w[(k + 1) % n];
+        bool got = false;
+        for (int i = 1; i <= et.Extent() && !got; ++i) {
+          TopoDS_Vertex e0, e1;
+          TopExp::Vertices(TopoDS::Edge(et(i)), e0, e1);
+          if ((e0.IsSame(w0) && e1.IsSame(w1)) || (e0.IsSame(w1) && e1.IsSame(w0))) {
+            p.b.push_back({w0, w1, {TopoDS::Edge(et(i))}});
+            got = true;
+          }
+        }
+        ok = got;
+      }
+      if (!ok) continue;
+      // A straight extrusion: every corner moves by the same vector, along straight edges.
+      p.shift = to_vec(BRep_Tool::Pnt(p.w[0])) - to_vec(BRep_Tool::Pnt(p.v[0]));
+      for (size_t k = 0; k < n && ok; ++k) {
+        const Vec3 v = to_vec(BRep_Tool::Pnt(p.v[k])), d = to_vec(BRep_Tool::Pnt(p.w[k])) - v;
+        BRepAdaptor_Curve c(p.lat[k].edges[0]);
+        const Vec3 mid = to_vec(c.Value(0.5 * (c.FirstParameter() + c.LastParameter())));
+        ok = (d - p.shift).norm() < tol && (mid - (v + 0.5 * d)).norm() < tol;
+      }
+      if (!ok) {
+        why = "its target is not its source moved along straight parallel edges";
+        return std::nullopt;
+      }
+      return p;
+    }
+  why = "no planar source face with four-edged side faces";
+  return std::nullopt;
+}
+
 class StructuredMesher {
  public:
   StructuredMesher(const decompose::Decomposition& d, double h, double max_turn) : d_(d), h_(h), max_turn_(max_turn) {}
 
   BlockMesh run(const Context& ctx) {
     const auto& solids = d_.shapes.impl().solids;
+    prisms_.resize(solids.size());
     for (size_t b = 0; b < solids.size(); ++b) {
+      if (d_.blocks[b].kind == decompose::BlockKind::Swept) {
+        std::string why;
+        prisms_[b] = prism_topology(solids[b], 1e-3 * h_, why);
+        if (!prisms_[b])
+          throw StageError("hexmesh", "region " + std::to_string(b) + " is swept, but not as a straight extrusion: " + why);
+        cubes_.emplace_back();
+        continue;
+      }
       cubes_.push_back(decompose::cube_topology(solids[b], d_.smooth_angle, d_.sliver_width, d_.shapes.impl().origin));
       if (!cubes_.back().ok)
         throw StageError("hexmesh", "region " + std::to_string(b) + " is not a block: " + cubes_.back().why);
     }
-    // Chains and their interval classes.
+    // Chains and their interval classes: a cube's four parallel edges are one class; a prism's
+    // source and target edges pairwise, its lateral edges all together.
     block_chains_.resize(cubes_.size());
+    prism_chains_.resize(cubes_.size());
     for (size_t b = 0; b < cubes_.size(); ++b) {
+      if (prisms_[b]) {
+        auto& pc = prism_chains_[b];
+        for (size_t k = 0; k < prisms_[b]->v.size(); ++k) {
+          pc.a.push_back(chain_id(prisms_[b]->a[k]));
+          pc.b.push_back(chain_id(prisms_[b]->b[k]));
+          pc.lat.push_back(chain_id(prisms_[b]->lat[k]));
+          classes_.unite(pc.a[k], pc.b[k]);
+          classes_.unite(pc.lat[0], pc.lat[k]);
+        }
+        continue;
+      }
       for (int k = 0; k < 12; ++k) block_chains_[b][k] = chain_id(cubes_[b].edges[k]);
       for (int axis = 0; axis < 3; ++axis)
         for (int k = 1; k < 4; ++k) classes_.unite(block_chains_[b][4 * axis], block_chains_[b][4 * axis + k]);
@@ -202,12 +332,26 @@ class StructuredMesher {
       const int k = classes_.find(static_cast<int>(c));
       intervals_.push_back(std::max({1, class_min[k], static_cast<int>(std::lround(class_length[k] / h_))}));
     }
+    // A prism's source is quad-meshed by splitting a coarser mesh through its every other border
+    // node (Gmsh's full-quad recombination): each of its edges needs an even interval count.
+    for (size_t b = 0; b < cubes_.size(); ++b) {
+      if (!prisms_[b]) continue;
+      for (int c : prism_chains_[b].a) {
+        if (intervals_[c] % 2 == 0) continue;
+        const int cls = classes_.find(c);
+        for (size_t o = 0; o < chains_.size(); ++o)
+          if (classes_.find(static_cast<int>(o)) == cls) ++intervals_[o];
+      }
+    }
     out_.curve_classes = static_cast<int>(class_length.size());
     out_.curves = static_cast<int>(chains_.size());
     out_.size = h_;
 
     for (size_t b = 0; b < cubes_.size(); ++b) {
-      mesh_block(b);
+      if (prisms_[b])
+        mesh_prism(b);
+      else
+        mesh_block(b);
       ctx.report("hexmesh", static_cast<double>(b + 1) / cubes_.size());
     }
     // Smoothing: nodes inside the solid move freely, nodes on one boundary side stay on its
@@ -265,22 +409,31 @@ class StructuredMesher {
   /// Side s of block b: node id at (i, j), i along the side's first edge (corner 0 → 1).
   const SideNodes& side_nodes(size_t b, int s) {
     const auto& cube = cubes_[b];
+    std::array<TopoDS_Vertex, 4> corners;
+    std::array<int, 4> chains;
+    for (int k = 0; k < 4; ++k) {
+      corners[k] = cube.corners[kCubeSides[s][k]];
+      const int c0 = kCubeSides[s][k], c1 = kCubeSides[s][(k + 1) % 4];
+      for (int e = 0; e < 12; ++e)
+        if ((kCubeEdges[e][0] == c0 && kCubeEdges[e][1] == c1) || (kCubeEdges[e][0] == c1 && kCubeEdges[e][1] == c0))
+          chains[k] = block_chains_[b][e];
+    }
+    return side_grid(b, corners, chains, cube.sides[s]);
+  }
+
+  /// The side with these corners (chain k joining corner k to corner k + 1) on these faces,
+  /// meshed once: node id at (i, j), i along corner 0 → 1. `b` names the block in errors.
+  const SideNodes& side_grid(size_t b, const std::array<TopoDS_Vertex, 4>& corners, const std::array<int, 4>& chains,
+                             const std::vector<TopoDS_Face>& faces) {
     std::array<int, 4> q;
-    for (int k = 0; k < 4; ++k) q[k] = vertex_node(cube.corners[kCubeSides[s][k]]);
+    for (int k = 0; k < 4; ++k) q[k] = vertex_node(corners[k]);
     std::array<int, 4> sorted = q;
     std::sort(sorted.begin(), sorted.end());
     auto it = sides_.find(sorted);
     if (it != sides_.end()) return it->second;
     // The four chains around the side, each from q[k] to q[k+1].
     std::array<std::vector<int>, 4> border;
-    for (int k = 0; k < 4; ++k) {
-      const int c0 = kCubeSides[s][k], c1 = kCubeSides[s][(k + 1) % 4];
-      int chain = -1;
-      for (int e = 0; e < 12; ++e)
-        if ((kCubeEdges[e][0] == c0 && kCubeEdges[e][1] == c1) || (kCubeEdges[e][0] == c1 && kCubeEdges[e][1] == c0))
-          chain = block_chains_[b][e];
-      border[k] = chain_nodes(chain, q[k]);
-    }
+    for (int k = 0; k < 4; ++k) border[k] = chain_nodes(chains[k], q[k]);
     SideNodes sn;
     sn.q = q;
     sn.n1 = static_cast<int>(border[0].size()) - 1;
@@ -291,7 +444,7 @@ class StructuredMesher {
     auto set = [&](int i, int j, int node) { sn.nodes[static_cast<size_t>(j) * (sn.n1 + 1) + i] = node; };
     for (int i = 0; i <= sn.n1; ++i) set(i, 0, border[0][i]), set(i, sn.n2, border[2][sn.n1 - i]);
     for (int j = 0; j <= sn.n2; ++j) set(sn.n1, j, border[1][j]), set(0, j, border[3][sn.n2 - j]);
-    auto projector = std::make_unique<FaceProjector>(cube.sides[s]);
+    auto projector = std::make_unique<FaceProjector>(faces);
     auto X = [&](int i, int j) -> const Vec3& { return out_.mesh.nodes[sn.at(i, j)]; };
     for (int j = 1; j < sn.n2; ++j)
       for (int i = 1; i < sn.n1; ++i) {
@@ -305,11 +458,11 @@ class StructuredMesher {
     // in one logical face): its nodes stay on its boundary faces when smoothed.
     const auto& origin = d_.shapes.impl().origin;
     std::vector<TopoDS_Face> on_boundary;
-    for (const auto& f : cube.sides[s])
+    for (const auto& f : faces)
       if (!origin.IsBound(f) || origin.Find(f) < 0) on_boundary.push_back(f);
     if (!on_boundary.empty()) {
       const int id = static_cast<int>(boundary_sides_.size());
-      boundary_sides_.push_back(on_boundary.size() == cube.sides[s].size() ? std::move(projector)
+      boundary_sides_.push_back(on_boundary.size() == faces.size() ? std::move(projector)
                                                                            : std::make_unique<FaceProjector>(on_boundary));
       for (int node : sn.nodes) node_sides_[node].insert(id);
     }
@@ -385,11 +538,138 @@ class StructuredMesher {
         }
   }
 
+  /// A prism block: its source face quad-meshed by Gmsh within its edges' nodes, each quad
+  /// extruded through the lateral intervals, the side faces' grids shared with the neighbours.
+  void mesh_prism(size_t b) {
+    const Prism& p = *prisms_[b];
+    const auto& pc = prism_chains_[b];
+    const size_t n = p.v.size();
+    const int layers = intervals_[pc.lat[0]];
+    const auto& origin = d_.shapes.impl().origin;
+    for (const auto& f : {p.source, p.target})
+      if (origin.IsBound(f) && origin.Find(f) >= 0)
+        throw StageError("hexmesh", "region " + std::to_string(b) + " is swept from or onto a cut face, shared with "
+                                                                     "another block");
+    // Side k, with corners v[k], v[k+1], w[k+1], w[k]; node at (i along a[k], layer j).
+    std::vector<const SideNodes*> sides(n);
+    std::vector<std::array<int, 4>> q(n);
+    for (size_t k = 0; k < n; ++k) {
+      const size_t k1 = (k + 1) % n;
+      sides[k] = &side_grid(b, {p.v[k], p.v[k1], p.w[k1], p.w[k]}, {pc.a[k], pc.lat[k1], pc.b[k], pc.lat[k]},
+                            {p.sides[k]});
+      q[k] = {vertex_node(p.v[k]), vertex_node(p.v[k1]), vertex_node(p.w[k1]), vertex_node(p.w[k])};
+    }
+    auto side_node = [&](size_t k, int i, int j) {
+      const SideNodes& sn = *sides[k];
+      std::array<std::array<int, 2>, 4> at;
+      for (int c = 0; c < 4; ++c) {
+        const int slot = static_cast<int>(std::find(sn.q.begin(), sn.q.end(), q[k][c]) - sn.q.begin());
+        at[c] = {slot == 1 || slot == 2 ? sn.n1 : 0, slot >= 2 ? sn.n2 : 0};
+      }
+      const double f1 = static_cast<double>(i) / intervals_[pc.a[k]], f2 = static_cast<double>(j) / layers;
+      const int gi = static_cast<int>(std::lround(at[0][0] + f1 * (at[1][0] - at[0][0]) + f2 * (at[3][0] - at[0][0])));
+      const int gj = static_cast<int>(std::lround(at[0][1] + f1 * (at[1][1] - at[0][1]) + f2 * (at[3][1] - at[0][1])));
+      return sn.at(gi, gj);
+    };
+    // The source's border, as (side, index along it), from v[0] round.
+    std::vector<std::pair<size_t, int>> border;
+    for (size_t k = 0; k < n; ++k)
+      for (int i = 0; i < intervals_[pc.a[k]]; ++i) border.emplace_back(k, i);
+    // Node ids per layer of each source node (Gmsh's tag).
+    std::map<std::size_t, std::vector<int>> column;
+    std::vector<std::array<std::size_t, 4>> quads;
+    {
+      GmshSession session;
+      try {
+        // Every other border node (the corners among them: every edge has an even count) as
+        // Gmsh's points; the node in the middle of each line is the border node between.
+        std::vector<int> points, lines;
+        for (size_t i = 0; i < border.size(); i += 2) {
+          const Vec3& x = out_.mesh.nodes[side_node(border[i].first, border[i].second, 0)];
+          points.push_back(gmsh::model::geo::addPoint(x.x(), x.y(), x.z(), 2 * h_));
+        }
+        for (size_t i = 0; i < points.size(); ++i)
+          lines.push_back(gmsh::model::geo::addLine(points[i], points[(i + 1) % points.size()]));
+        const int surface = gmsh::model::geo::addPlaneSurface({gmsh::model::geo::addCurveLoop(lines)});
+        gmsh::model::geo::synchronize();
+        // Two elements per line: the full-quad recombination meshes through half of them and
+        // splits every element in the end.
+        for (int l : lines) gmsh::model::mesh::setTransfiniteCurve(l, 3);
+        gmsh::model::mesh::setRecombine(2, surface);
+        gmsh::option::setNumber("Mesh.MeshSizeMax", 2 * h_);
+        gmsh::option::setNumber("Mesh.Algorithm", 6);
+        gmsh::option::setNumber("Mesh.RecombinationAlgorithm", 3);  // Blossom, then every element split into quads
+        gmsh::model::mesh::generate(2);
+        std::vector<int> types;
+        std::vector<std::vector<std::size_t>> etags, enodes;
+        gmsh::model::mesh::getElements(types, etags, enodes, 2, surface);
+        for (size_t t = 0; t < types.size(); ++t) {
+          if (types[t] != 3)
+            throw StageError("hexmesh", "region " + std::to_string(b) + ": Gmsh's quad mesh of its source face left "
+                                                                         "other elements than quads");
+          for (size_t e = 0; e + 3 < enodes[t].size(); e += 4)
+            quads.push_back({enodes[t][e], enodes[t][e + 1], enodes[t][e + 2], enodes[t][e + 3]});
+        }
+        std::vector<std::size_t> tags;
+        std::vector<double> xyz, uv;
+        auto border_column = [&](std::size_t tag, size_t i) {
+          auto& col = column[tag];
+          for (int j = 0; j <= layers; ++j) col.push_back(side_node(border[i].first, border[i].second, j));
+        };
+        for (size_t i = 0; i < points.size(); ++i) {
+          gmsh::model::mesh::getNodes(tags, xyz, uv, 0, points[i]);
+          border_column(tags.at(0), 2 * i);
+          gmsh::model::mesh::getNodes(tags, xyz, uv, 1, lines[i], false, false);
+          if (tags.size() != 1)
+            throw StageError("hexmesh", "region " + std::to_string(b) + ": Gmsh split a border line of its source "
+                                                                         "face into " + std::to_string(tags.size() + 1));
+          border_column(tags[0], 2 * i + 1);
+        }
+        gmsh::model::mesh::getNodes(tags, xyz, uv, 2, surface, false, false);
+        for (size_t i = 0; i < tags.size(); ++i) {
+          const Vec3 x(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+          auto& col = column[tags[i]];
+          for (int j = 0; j <= layers; ++j) col.push_back(new_node(x + p.shift * (static_cast<double>(j) / layers)));
+        }
+      } catch (const StageError&) {
+        throw;
+      } catch (...) {
+        throw StageError("hexmesh", "region " + std::to_string(b) + ": Gmsh's quad mesh of its source face failed: " +
+                                        last_gmsh_error());
+      }
+    }
+    if (quads.empty()) throw StageError("hexmesh", "region " + std::to_string(b) + ": no quads on its source face");
+    for (auto qd : quads) {
+      for (auto t : qd)
+        if (!column.count(t)) throw StageError("hexmesh", "region " + std::to_string(b) + ": a quad node of its source face is unknown");
+      const Vec3 &p0 = out_.mesh.nodes[column[qd[0]][0]], &p1 = out_.mesh.nodes[column[qd[1]][0]],
+                 &p3 = out_.mesh.nodes[column[qd[3]][0]];
+      if ((p1 - p0).cross(p3 - p0).dot(p.shift) < 0) std::swap(qd[1], qd[3]);
+      for (int j = 0; j < layers; ++j) {
+        out_.mesh.hexes.push_back({column[qd[0]][j], column[qd[1]][j], column[qd[2]][j], column[qd[3]][j],
+                                   column[qd[0]][j + 1], column[qd[1]][j + 1], column[qd[2]][j + 1],
+                                   column[qd[3]][j + 1]});
+        out_.mesh.block.push_back(d_.blocks[b].id);
+      }
+    }
+    // The source and target are on the solid's boundary: their nodes stay on them when smoothed.
+    for (int layer : {0, layers}) {
+      const int id = static_cast<int>(boundary_sides_.size());
+      boundary_sides_.push_back(std::make_unique<FaceProjector>(std::vector<TopoDS_Face>{layer == 0 ? p.source : p.target}));
+      for (const auto& [tag, col] : column) node_sides_[col[layer]].insert(id);
+    }
+  }
+
   const decompose::Decomposition& d_;
   double h_;
   BlockMesh out_;
   std::vector<CubeTopology> cubes_;
   std::vector<std::array<int, 12>> block_chains_;
+  std::vector<std::optional<Prism>> prisms_;  ///< per block: its prism when it is swept
+  struct PrismChains {
+    std::vector<int> a, b, lat;
+  };
+  std::vector<PrismChains> prism_chains_;
   TopTools_IndexedMapOfShape vertices_, edges_;
   std::vector<int> vertex_nodes_;
   std::map<std::vector<int>, int> chain_ids_;
@@ -409,9 +689,10 @@ class StructuredMesher {
 BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn,
                                  const Context& ctx) {
   for (const auto& b : blocks.blocks)
-    if (b.kind != decompose::BlockKind::Mappable)
+    if (b.kind == decompose::BlockKind::Other)
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +
-                                      (b.why.empty() ? "" : " (" + b.why + ")") + ": only mappable blocks are meshed");
+                                      (b.why.empty() ? "" : " (" + b.why + ")") +
+                                      ": only mappable and swept blocks are meshed");
   ctx.report("hexmesh", 0);
   try {
     return StructuredMesher(blocks, h, max_turn).run(ctx);

@@ -14,6 +14,8 @@
 
 #include "core/error.h"
 #include "decompose/corner_cuts.h"
+#include "geometry/ruled_faces.h"
+#include "hexmesh/block_mesher.h"
 #include "geometry/geometry.h"
 #include "test_support.h"
 
@@ -448,5 +450,57 @@ TEST(HexMeshOutput, GmshReadsTheMeshBack) {
     std::filesystem::remove(path);
     EXPECT_EQ(tags.size(), run.mesh->mesh.hexes.size()) << "version " << version;
     EXPECT_EQ(groups.size(), run.blocks.blocks.size()) << "version " << version;
+  }
+}
+
+// The structured mesher's swept blocks: a pentagonal plate cut by one plane into a pentagonal
+// prism (a swept block: its source quad-meshed by Gmsh within its edges' nodes, extruded) and a
+// quadrilateral one (a mapped block) sharing the cut face. The mesh is conformal across it and
+// keeps the plate's volume and boundary; the plate alone (one swept block) too.
+TEST(StructuredMesher, SweptBlockNextToAMappedOne) {
+  using V = Eigen::Vector3d;
+  const auto solid = geometry::load_solid("builtin:short_prism:n=5");
+  const auto boundary = geometry::build_boundary_model(solid);
+  const auto& bb = boundary.bbox;
+  const double x = bb.min().x() + 0.65 * bb.sizes().x();
+  const double y0 = bb.min().y() - 1, y1 = bb.max().y() + 1, z0 = bb.min().z() - 1, z1 = bb.max().z() + 1;
+  const geometry::RuledStrip plane{{V(x, y0, z1), V(x, y1, z1)}, {V(x, y0, z0), V(x, y1, z0)}, 0};
+  const double h = boundary.diagonal / 25;
+  geometry::ExactGeometry exact(solid, boundary);
+  for (const bool cut : {true, false}) {
+    const auto faces = cut ? geometry::make_ruled_faces({plane}, nullptr, 1e-3 * boundary.diagonal) : geometry::FaceSet{};
+    const auto d = decompose::decompose_solid(solid, boundary, faces, {});
+    ASSERT_TRUE(d.problem.empty()) << d.problem;
+    ASSERT_EQ(d.blocks.size(), cut ? 2u : 1u);
+    EXPECT_EQ(d.count(decompose::BlockKind::Swept), 1);
+    EXPECT_EQ(d.count(decompose::BlockKind::Mappable), cut ? 1 : 0);
+    const auto m = hexmesh::mesh_blocks_structured(d, h, 0.4);
+    std::vector<int> per_block(d.blocks.size(), 0);
+    for (auto id : m.mesh.block) ++per_block.at(id.index());
+    for (int n : per_block) EXPECT_GT(n, 0);
+    const auto q = hexmesh::assess_quality(
+        m.mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); }, 0.25 * h);
+    EXPECT_EQ(q.inverted, 0) << (cut ? "cut" : "whole");
+    EXPECT_EQ(q.nonconformal_faces, 0) << (cut ? "cut" : "whole");
+    EXPECT_NEAR(q.volume, boundary.volume, 1e-9 * boundary.volume);
+    EXPECT_LE(q.max_boundary_distance / boundary.diagonal, 1e-6);
+    EXPECT_NEAR(q.boundary_area, boundary.area, 1e-9 * boundary.area);
+    EXPECT_GE(q.min_scaled_jacobian, 0.3);
+  }
+}
+
+// A swept region that is no straight extrusion (the flip prism's twisted side) is not meshed
+// as one, and says why.
+TEST(StructuredMesher, TwistedSweepIsRefused) {
+  const auto solid = geometry::load_solid("builtin:flip_prism");
+  const auto boundary = geometry::build_boundary_model(solid);
+  const auto d = decompose::decompose_solid(solid, boundary, geometry::FaceSet{}, {});
+  ASSERT_EQ(d.blocks.size(), 1u);
+  ASSERT_EQ(d.count(decompose::BlockKind::Swept), 1);
+  try {
+    hexmesh::mesh_blocks_structured(d, boundary.diagonal / 25, 0.4);
+    FAIL() << "meshed";
+  } catch (const StageError& e) {
+    EXPECT_NE(std::string(e.what()).find("not as a straight extrusion"), std::string::npos) << e.what();
   }
 }
