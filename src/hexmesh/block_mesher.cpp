@@ -176,6 +176,20 @@ struct SideNodes {
   int at(int i, int j) const { return nodes[static_cast<size_t>(j) * (n1 + 1) + i]; }
 };
 
+/// The node of a stored side at fractions (f1, f2) from the asking block's corner 0 towards
+/// its corners 1 and 3, whose corner nodes are `corners` (the side may have been stored from
+/// the other block's view, turned or mirrored): an affine map of the grid indices.
+int side_node_at(const SideNodes& sn, const std::array<int, 4>& corners, double f1, double f2) {
+  std::array<std::array<int, 2>, 4> at;  // stored (i, j) of the asking block's corner k
+  for (int k = 0; k < 4; ++k) {
+    const int slot = static_cast<int>(std::find(sn.q.begin(), sn.q.end(), corners[k]) - sn.q.begin());
+    at[k] = {slot == 1 || slot == 2 ? sn.n1 : 0, slot >= 2 ? sn.n2 : 0};
+  }
+  const int gi = static_cast<int>(std::lround(at[0][0] + f1 * (at[1][0] - at[0][0]) + f2 * (at[3][0] - at[0][0])));
+  const int gj = static_cast<int>(std::lround(at[0][1] + f1 * (at[1][1] - at[0][1]) + f2 * (at[3][1] - at[0][1])));
+  return sn.at(gi, gj);
+}
+
 /// A swept block that is a straight extrusion: an n-gon source face, its copy moved by `shift`
 /// as the target, and one four-edged side face per source edge.
 struct Prism {
@@ -479,13 +493,8 @@ class StructuredMesher {
                                           {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
     for (int s = 0; s < 6; ++s) {
       const SideNodes& sn = side_nodes(b, s);
-      // Where this block's side corners 0, 1, 3 sit on the stored grid: an affine index map.
-      std::array<std::array<int, 2>, 4> grid_at;  // stored (i, j) of the side's corner k
-      for (int k = 0; k < 4; ++k) {
-        const int v = vertex_node(cube.corners[kCubeSides[s][k]]);
-        const int slot = static_cast<int>(std::find(sn.q.begin(), sn.q.end(), v) - sn.q.begin());
-        grid_at[k] = {slot == 1 || slot == 2 ? sn.n1 : 0, slot >= 2 ? sn.n2 : 0};
-      }
+      std::array<int, 4> corners;
+      for (int k = 0; k < 4; ++k) corners[k] = vertex_node(cube.corners[kCubeSides[s][k]]);
       const int* c0 = kCorner[kCubeSides[s][0]];
       const int* c1 = kCorner[kCubeSides[s][1]];
       const int* c3 = kCorner[kCubeSides[s][3]];
@@ -502,11 +511,7 @@ class StructuredMesher {
           ijk[a1] += (c1[a1] > c0[a1] ? 1 : -1) * t1;
           ijk[a2] += (c3[a2] > c0[a2] ? 1 : -1) * t2;
           const double f1 = m1 ? static_cast<double>(t1) / m1 : 0, f2 = m2 ? static_cast<double>(t2) / m2 : 0;
-          const int gi = static_cast<int>(std::lround(grid_at[0][0] + f1 * (grid_at[1][0] - grid_at[0][0]) +
-                                                      f2 * (grid_at[3][0] - grid_at[0][0])));
-          const int gj = static_cast<int>(std::lround(grid_at[0][1] + f1 * (grid_at[1][1] - grid_at[0][1]) +
-                                                      f2 * (grid_at[3][1] - grid_at[0][1])));
-          node[index(ijk[0], ijk[1], ijk[2])] = sn.at(gi, gj);
+          node[index(ijk[0], ijk[1], ijk[2])] = side_node_at(sn, corners, f1, f2);
         }
     }
     auto X = [&](int i, int j, int k) -> const Vec3& { return out_.mesh.nodes[node[index(i, j, k)]]; };
@@ -560,16 +565,8 @@ class StructuredMesher {
       q[k] = {vertex_node(p.v[k]), vertex_node(p.v[k1]), vertex_node(p.w[k1]), vertex_node(p.w[k])};
     }
     auto side_node = [&](size_t k, int i, int j) {
-      const SideNodes& sn = *sides[k];
-      std::array<std::array<int, 2>, 4> at;
-      for (int c = 0; c < 4; ++c) {
-        const int slot = static_cast<int>(std::find(sn.q.begin(), sn.q.end(), q[k][c]) - sn.q.begin());
-        at[c] = {slot == 1 || slot == 2 ? sn.n1 : 0, slot >= 2 ? sn.n2 : 0};
-      }
-      const double f1 = static_cast<double>(i) / intervals_[pc.a[k]], f2 = static_cast<double>(j) / layers;
-      const int gi = static_cast<int>(std::lround(at[0][0] + f1 * (at[1][0] - at[0][0]) + f2 * (at[3][0] - at[0][0])));
-      const int gj = static_cast<int>(std::lround(at[0][1] + f1 * (at[1][1] - at[0][1]) + f2 * (at[3][1] - at[0][1])));
-      return sn.at(gi, gj);
+      return side_node_at(*sides[k], q[k], static_cast<double>(i) / intervals_[pc.a[k]],
+                          static_cast<double>(j) / layers);
     };
     // The source's border, as (side, index along it), from v[0] round.
     std::vector<std::pair<size_t, int>> border;
