@@ -15,7 +15,8 @@ inline std::string model_path(const std::string& file) { return std::string(MEDI
 inline std::vector<std::string> builtin_specs() {
   return {"builtin:box",        "builtin:long_prism", "builtin:short_prism", "builtin:plate_holes",
           "builtin:half_disc",  "builtin:disc",       "builtin:block_hole",  "builtin:l_bracket",
-          "builtin:plate_boss", "builtin:long_prism:n=5", "builtin:short_prism:n=5", "builtin:flip_prism"};
+          "builtin:plate_boss", "builtin:long_prism:n=5", "builtin:short_prism:n=5", "builtin:flip_prism",
+          "builtin:disc_boss",  "builtin:plate_cyl_boss"};
 }
 
 /// HexMe models whose medial object is generic (no finite contact), as files in models/hexme.

@@ -103,6 +103,24 @@ TopoDS_Shape plate_boss(double lx, double ly, double t, double bx, double by, do
   return clean(BRepAlgoAPI_Fuse(plate, boss).Shape());
 }
 
+/// A round plate with a rectangular boss on top, centred. The plate's mid-surface is a disc
+/// with a rectangular hole; its cross field has four negative singularities around the boss.
+TopoDS_Shape disc_boss(double r, double t, double bx, double by, double bh) {
+  if (bx * bx + by * by >= 4 * r * r) throw InputError("builtin disc_boss: boss larger than the plate");
+  TopoDS_Shape plate = cylinder_z(0, 0, 0, r, t);
+  TopoDS_Shape boss = box(-bx / 2, -by / 2, t, bx, by, bh);
+  return clean(BRepAlgoAPI_Fuse(plate, boss).Shape());
+}
+
+/// A rectangular plate with a cylindrical boss on top, centred (paper Figs. 30–34 in small):
+/// the plate's mid-surface has a hole under the boss, bounded by the concave circle, and its
+/// cross field turns from the plate's sides to that circle through four positive singularities.
+TopoDS_Shape plate_cyl_boss(double lx, double ly, double t, double br, double bh) {
+  if (2 * br >= std::min(lx, ly)) throw InputError("builtin plate_cyl_boss: boss larger than the plate");
+  TopoDS_Shape plate = box(-lx / 2, -ly / 2, 0, lx, ly, t);
+  return clean(BRepAlgoAPI_Fuse(plate, cylinder_z(0, 0, t, br, bh)).Shape());
+}
+
 /// Paper Fig. 7: an elongated triangular prism (along z) whose section changes along its length.
 /// The corner at A keeps angle `a`; the corner at B opens from `b0` to `b1`, so the side face
 /// through B twists (a ruled face) and the angle between the touching vectors of the bottom and
@@ -163,6 +181,12 @@ const std::vector<BuiltinModel>& builtin_models() {
       {"plate_boss", "plate with a rectangular boss on top",
        {{"lx", 10, "plate length along x"}, {"ly", 8, "plate length along y"}, {"thickness", 1, "plate thickness"},
         {"bx", 4, "boss length along x"}, {"by", 3, "boss length along y"}, {"bh", 1, "boss height"}}},
+      {"disc_boss", "round plate with a rectangular boss on top",
+       {{"radius", 5, "plate radius"}, {"thickness", 1, "plate thickness"}, {"bx", 4, "boss length along x"},
+        {"by", 3, "boss length along y"}, {"bh", 1, "boss height"}}},
+      {"plate_cyl_boss", "rectangular plate with a cylindrical boss on top",
+       {{"lx", 10, "plate length along x"}, {"ly", 10, "plate length along y"}, {"thickness", 1, "plate thickness"},
+        {"boss_radius", 2, "boss radius"}, {"bh", 1, "boss height"}}},
       {"flip_prism", "elongated triangular prism whose section changes along z (paper Fig. 7)",
        {{"width", 2, "bottom side of the section (along x)"}, {"length", 6, "length along z"},
         {"a", 40, "section angle at the first bottom corner (degrees)"},
@@ -197,6 +221,10 @@ TopoDS_Shape make_builtin(const std::string& name, const std::map<std::string, d
   if (name == "l_bracket") return l_bracket(get(v, "a"), get(v, "b"), get(v, "thickness"), get(v, "width"));
   if (name == "plate_boss")
     return plate_boss(get(v, "lx"), get(v, "ly"), get(v, "thickness"), get(v, "bx"), get(v, "by"), get(v, "bh"));
+  if (name == "disc_boss")
+    return disc_boss(get(v, "radius"), get(v, "thickness"), get(v, "bx"), get(v, "by"), get(v, "bh"));
+  if (name == "plate_cyl_boss")
+    return plate_cyl_boss(get(v, "lx"), get(v, "ly"), get(v, "thickness"), get(v, "boss_radius"), get(v, "bh"));
   if (name == "flip_prism")
     return flip_prism(get(v, "width"), get(v, "length"), get(v, "a"), get(v, "b0"), get(v, "b1"));
   throw InputError("built-in model '" + name + "' is listed but not implemented");

@@ -166,6 +166,50 @@ class Tracer {
     std::sort(have.begin(), have.end());
   }
 
+  /// Whether generator e is a concave edge or corner of a face of generator f.
+  bool bounds(int e, int f) const {
+    const auto& ge = mo_.generators[e];
+    const auto& gf = mo_.generators[f];
+    if (ge.kind == EntityKind::Face || gf.kind != EntityKind::Face || ge.members.empty()) return false;
+    const auto faces = faces_bounded_by(ge);
+    for (int x : gf.members)
+      if (std::count(faces.begin(), faces.end(), x)) return true;
+    return false;
+  }
+
+  /// The faces a concave edge or corner generator bounds.
+  std::vector<int> faces_bounded_by(const medial::Generator& gen) const {
+    std::vector<int> faces;
+    if (gen.kind == EntityKind::Edge) {
+      for (FaceId f : model_.edges[gen.members.front()].faces)
+        if (f.valid()) faces.push_back(f.value);
+    } else if (gen.kind == EntityKind::Vertex) {
+      for (FaceId f : model_.vertices[gen.members.front()].faces) faces.push_back(f.value);
+    }
+    return faces;
+  }
+
+  /// The generators of s2 that the piece's associated generators `assoc` hand on at the seam
+  /// point x: the same ones, or one touched at the same foot (at the end of a concave edge's
+  /// sheet, the ball touches the edge and the face it bounds at one point: the partition
+  /// surface goes on from the edge's strip to the face's).
+  std::vector<int> shared_generators(MedialSurfaceId s2, const std::vector<int>& assoc, const Vec3& x, double r) const {
+    std::vector<int> shared;
+    for (int g2 : generators(s2)) {
+      if (g2 < 0) continue;
+      if (std::find(assoc.begin(), assoc.end(), g2) != assoc.end()) {
+        shared.push_back(g2);
+        continue;
+      }
+      for (int g : assoc)
+        if ((bounds(g, g2) || bounds(g2, g)) && same_foot(g, g2, x, r)) {
+          shared.push_back(g2);
+          break;
+        }
+    }
+    return shared;
+  }
+
   int new_piece(int singularity, int parent, MedialSurfaceId s) {
     Streamline p;
     p.singularity = singularity;
@@ -641,6 +685,7 @@ class Tracer {
     std::vector<MedialSurfaceId> next;
     if (best_e.valid() && best_d <= seam_distance) {
       next = mo_.edges[best_e.index()].surfaces;
+      add_sheets_past_concave_feet(mo_.edges[best_e.index()].generators, best_x, r, next);
     } else if (r < params_.boundary_band * mo_.spacing) {
       // The surface's mesh stops short of the boundary (its last ring of balls is still a
       // little away from the convex edge).
@@ -679,9 +724,7 @@ class Tracer {
     int joined_to = -1;
     for (MedialSurfaceId s2 : next) {
       if (s2 == s) continue;
-      std::vector<int> shared;
-      for (int g : generators(s2))
-        if (g >= 0 && std::find(assoc.begin(), assoc.end(), g) != assoc.end()) shared.push_back(g);
+      const std::vector<int> shared = shared_generators(s2, assoc, best_x, r);
       if (shared.empty()) continue;
       if (!has_field(s2)) {
         // The trace has nowhere to go on: a dangling end of the network.
@@ -772,6 +815,42 @@ class Tracer {
         net_.streamlines[piece].why = "no surface to continue into at the seam";
       }
     }
+  }
+
+  /// At a seam whose generators include a concave edge (or corner): the sheets of a face that
+  /// edge bounds and of another generator of the seam, touched from x at the edge's foot, that
+  /// start here too though the seam does not list them (the medial stage names the contact
+  /// by the edge, not by the face whose closure it also is). A boss's side face and top have
+  /// a sheet that starts where the plate's bottom, the boss's top and its foot circle meet.
+  void add_sheets_past_concave_feet(const std::vector<int>& seam, const Vec3& x, double r,
+                                    std::vector<MedialSurfaceId>& next) {
+    std::vector<int> concave;
+    for (int g : seam)
+      if (mo_.generators[g].kind != EntityKind::Face && !mo_.generators[g].members.empty()) concave.push_back(g);
+    if (concave.empty()) return;
+    const double near = 2 * mo_.spacing;
+    for (size_t k = 0; k < mo_.surfaces.size(); ++k) {
+      const MedialSurfaceId s2(static_cast<int>(k));
+      if (!has_field(s2) || std::find(next.begin(), next.end(), s2) != next.end()) continue;
+      // One of its generators is a face that a concave generator of the seam bounds, touched
+      // from x at the same foot; the other is the seam's.
+      bool ends_here = false;
+      for (int i = 0; i < 2 && !ends_here; ++i) {
+        const int g = generators(s2)[i], other = generators(s2)[1 - i];
+        if (g < 0 || !std::binary_search(seam.begin(), seam.end(), other)) continue;
+        for (int e : concave)
+          if (bounds(e, g) && same_foot(e, g, x, r)) ends_here = true;
+      }
+      if (!ends_here) continue;
+      const SurfacePoint q = closest_point(mesh(s2), x);
+      if (q.triangle >= 0 && (q.x - x).norm() <= near) next.push_back(s2);
+    }
+  }
+
+  /// Whether the balls at x touch generators a and b at one point (up to same_foot × r).
+  bool same_foot(int a, int b, const Vec3& x, double r) const {
+    const auto ta = touch_to(a, x), tb = touch_to(b, x);
+    return ta && tb && (*ta - *tb).norm() < params_.same_foot * std::max(r, mo_.spacing);
   }
 
   /// Number of medial-edge crossings from the piece's root to it.

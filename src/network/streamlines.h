@@ -65,6 +65,9 @@ struct NetworkParams {
   /// A border away from every medial edge is the boundary if the radius there is below this
   /// times the spacing (else the trace is lost there).
   double boundary_band = 3.0;
+  /// At a seam, a surface's generator counts as one the piece already runs to if their feet
+  /// are closer than this times the radius (a concave edge and the face it bounds).
+  double same_foot = 0.05;
   /// Give up on a piece after this length, relative to the bounding-box diagonal.
   double max_length = 2.0;
   /// Laplacian smoothing passes on each piece (ends fixed, points kept on the surface).

@@ -200,7 +200,7 @@ TEST(Cli, ModelsListsEveryBuiltinWithParameters) {
   const Result r = run("models");
   ASSERT_EQ(r.code, 0);
   for (const char* m : {"box", "long_prism", "short_prism", "plate_holes", "half_disc", "disc", "block_hole",
-                        "l_bracket", "plate_boss"})
+                        "l_bracket", "plate_boss", "disc_boss", "plate_cyl_boss", "flip_prism"})
     EXPECT_NE(r.out.find(std::string("builtin:") + m), std::string::npos) << m;
   EXPECT_NE(r.out.find("lx=6"), std::string::npos);
 }

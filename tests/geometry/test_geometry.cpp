@@ -70,7 +70,8 @@ TEST(Geometry, EveryEdgeJoinsTwoFacesAndEulerCharacteristicHolds) {
   const std::map<std::string, int> genus = {{"builtin:box", 0},        {"builtin:long_prism", 0},
                                             {"builtin:l_bracket", 0},  {"builtin:plate_boss", 0},
                                             {"builtin:block_hole", 1}, {"builtin:plate_holes", 2},
-                                            {"builtin:half_disc", 0}};
+                                            {"builtin:half_disc", 0},  {"builtin:disc_boss", 0},
+                                            {"builtin:plate_cyl_boss", 0}};
   for (const auto& [spec, g] : genus) {
     const auto m = model_of(spec);
     for (const auto& e : m.edges) {
@@ -86,6 +87,8 @@ TEST(Geometry, EveryEdgeJoinsTwoFacesAndEulerCharacteristicHolds) {
 TEST(Geometry, ConcaveEdgesAreFound) {
   EXPECT_EQ(model_of("builtin:l_bracket").concave_edge_count(), 1);
   EXPECT_EQ(model_of("builtin:plate_boss").concave_edge_count(), 4);
+  EXPECT_EQ(model_of("builtin:disc_boss").concave_edge_count(), 4);
+  EXPECT_EQ(model_of("builtin:plate_cyl_boss").concave_edge_count(), 1);  // the boss's foot circle
   EXPECT_EQ(model_of("builtin:box").concave_edge_count(), 0);
   EXPECT_EQ(model_of("builtin:block_hole").concave_edge_count(), 0);
   const auto l = model_of("builtin:l_bracket");

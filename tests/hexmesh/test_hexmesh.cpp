@@ -58,6 +58,8 @@ std::vector<Case> meshed_cases() {
           {"builtin:plate_holes", 0.68, 0.94},
           {"builtin:plate_holes:holes=1", 0.68, 0.94},
           {"builtin:flip_prism", 0.3, 0},
+          {"builtin:disc_boss", 0.68, 0.94},
+          {"builtin:plate_cyl_boss", 0.3, 0},
           {test::model_path("hexme/s01o_cube.step"), 0.3, 0},
           {test::model_path("hexme/s02o_prism.step"), 0.3, 0},
           {test::model_path("hexme/s03o_pentagon.step"), 0.3, 0},

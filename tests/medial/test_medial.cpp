@@ -402,5 +402,7 @@ TEST_P(HexMeInvariants, RemeshedSheetBordersMeetSomething) {
   expect_sheet_borders_meet(test::model_path("hexme/" + GetParam()), 1.5);
 }
 TEST_P(BuiltinInvariants, RemeshedSheetBordersMeetSomething) {
-  expect_sheet_borders_meet(GetParam(), GetParam() == "builtin:plate_boss" ? 2.5 : 1.5);
+  // The rectangular bosses' corner sheets end next to the Voronoi fans of their concave edges.
+  const bool boss = GetParam() == "builtin:plate_boss" || GetParam() == "builtin:disc_boss";
+  expect_sheet_borders_meet(GetParam(), boss ? 2.5 : 1.5);
 }
