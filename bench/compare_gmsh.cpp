@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   if (inputs.empty())
     inputs = {"builtin:half_disc",         "builtin:disc",      "builtin:block_hole", "builtin:plate_holes",
               "builtin:short_prism:n=5",   "builtin:long_prism", "builtin:plate_boss", "builtin:l_bracket",
+              "builtin:disc_boss",         "builtin:plate_cyl_boss",
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s02o_prism.step",
               std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s03o_pentagon.step",
               // The other routes: O-grid (degenerate medial object), sweep, corner blocks.
