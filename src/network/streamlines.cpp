@@ -446,7 +446,11 @@ class Tracer {
       if (d < best) best = d, k = i;
     }
     if (k == 0 || k + 1 >= o.polyline.size() || triangles_[hit.piece][k] < 0) return std::nullopt;
-    if ((o.polyline[k] - o.polyline.front()).norm() < guard || (o.polyline[k] - o.polyline.back()).norm() < guard)
+    // Near an end of the other line, meeting it is joining it; a piece that goes on across a
+    // seam (into its children) has no end there.
+    const bool goes_on = o.end == LineEnd::MedialEdge && !o.children.empty();
+    if ((o.polyline[k] - o.polyline.front()).norm() < guard ||
+        (!goes_on && (o.polyline[k] - o.polyline.back()).norm() < guard))
       return std::nullopt;
     const Vec3 d = sl.polyline.back() - sl.polyline[sl.polyline.size() - 2];
     const Vec3 t = o.polyline[k + 1] - o.polyline[k - 1];

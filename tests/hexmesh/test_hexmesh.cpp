@@ -491,6 +491,23 @@ TEST(StructuredMesher, SweptBlockNextToAMappedOne) {
   }
 }
 
+// With five times the default diffusion in the cross fields, the plate with holes' separatrices
+// pass the singular points further aside; a trace meeting another line near the seam where
+// that line goes on into the hole's sheets must still cross it there rather than end on it
+// (ending left a T-junction: 14 quads on one side of a block face and not on the other).
+TEST(HexMeshOnModelStrongDiffusion, PlateWithHolesStaysConformal) {
+  app::RunOptions opt;
+  opt.network.fields.medial.check_stride = 50;
+  opt.sweep_fallback = opt.corner_fallback = false;
+  opt.network.fields.crossfield.diffusion_steps = 10;
+  opt.network.fields.crossfield.diffusion_area = 0.01;
+  auto run = app::run_pipeline("builtin:plate_holes", opt, {});
+  ASSERT_TRUE(run.mesh.has_value()) << run.report().value("error", "");
+  EXPECT_EQ(run.quality.nonconformal_faces, 0);
+  EXPECT_EQ(run.quality.inverted, 0);
+  EXPECT_GE(run.quality.min_scaled_jacobian, 0.3);
+}
+
 // A swept region that is no straight extrusion (the flip prism's twisted side) is not meshed
 // as one, and says why.
 TEST(StructuredMesher, TwistedSweepIsRefused) {
