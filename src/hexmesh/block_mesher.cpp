@@ -190,18 +190,21 @@ int side_node_at(const SideNodes& sn, const std::array<int, 4>& corners, double 
   return sn.at(gi, gj);
 }
 
-/// A swept block that is a straight extrusion: an n-gon source face, its copy moved by `shift`
-/// as the target, and one four-edged side face per source edge.
+/// A swept block: an n-gon planar source face, a planar target face of n edges, and one
+/// four-edged side face per source edge. A straight extrusion moves every source point by
+/// `shift`; otherwise (a twisted or tapered sweep) the inner nodes follow the side faces.
 struct Prism {
   TopoDS_Face source, target;
   std::vector<TopoDS_Vertex> v, w;  ///< source corners in the wire's order, and the target corner each goes to
   std::vector<Chain> a, b, lat;     ///< a[k]: v[k] → v[k+1]; b[k]: w[k] → w[k+1]; lat[k]: v[k] → w[k]
   std::vector<TopoDS_Face> sides;   ///< sides[k] holds a[k] and b[k]
-  Vec3 shift = Vec3::Zero();
+  Vec3 shift = Vec3::Zero();        ///< the mean move of the corners, source to target
+  bool straight = true;             ///< every corner moves by `shift`, along straight edges
 };
 
 /// The prism of a swept region, or nullopt with the reason in `why`: planar source and target
-/// faces with n edges each, n side faces of four edges, straight parallel edges between them.
+/// faces with n edges each, n side faces of four edges, one edge from each source corner to the
+/// target.
 std::optional<Prism> prism_topology(const TopoDS_Solid& solid, double tol, std::string& why) {
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(solid, TopAbs_FACE, faces);
@@ -274,21 +277,55 @@ std::optional<Prism> prism_topology(const TopoDS_Solid& solid, double tol, std::
       }
       if (!ok) continue;
       // A straight extrusion: every corner moves by the same vector, along straight edges.
-      p.shift = to_vec(BRep_Tool::Pnt(p.w[0])) - to_vec(BRep_Tool::Pnt(p.v[0]));
-      for (size_t k = 0; k < n && ok; ++k) {
+      for (size_t k = 0; k < n; ++k) p.shift += to_vec(BRep_Tool::Pnt(p.w[k])) - to_vec(BRep_Tool::Pnt(p.v[k]));
+      p.shift /= static_cast<double>(n);
+      for (size_t k = 0; k < n && p.straight; ++k) {
         const Vec3 v = to_vec(BRep_Tool::Pnt(p.v[k])), d = to_vec(BRep_Tool::Pnt(p.w[k])) - v;
         BRepAdaptor_Curve c(p.lat[k].edges[0]);
         const Vec3 mid = to_vec(c.Value(0.5 * (c.FirstParameter() + c.LastParameter())));
-        ok = (d - p.shift).norm() < tol && (mid - (v + 0.5 * d)).norm() < tol;
+        p.straight = (d - p.shift).norm() < tol && (mid - (v + 0.5 * d)).norm() < tol;
       }
-      if (!ok) {
-        why = "its target is not its source moved along straight parallel edges";
+      if (!p.straight && BRepAdaptor_Surface(tgt).GetType() != GeomAbs_Plane) {
+        why = "its target is neither its source moved along straight parallel edges nor a planar face";
         return std::nullopt;
       }
       return p;
     }
   why = "no planar source face with four-edged side faces";
   return std::nullopt;
+}
+
+/// Mean-value coordinates (Floater 2003) of x, inside the planar polygon `ring`, with
+/// respect to its vertices: they sum to one and reproduce affine functions.
+std::vector<double> mean_value_coordinates(const std::vector<Vec3>& ring, const Vec3& x) {
+  const size_t n = ring.size();
+  std::vector<double> w(n, 0.0);
+  Vec3 normal = Vec3::Zero();
+  for (size_t i = 0; i < n; ++i) normal += (ring[i] - x).cross(ring[(i + 1) % n] - x);
+  if (!(normal.norm() > 0)) {
+    w.assign(n, 1.0 / static_cast<double>(n));
+    return w;
+  }
+  normal.normalize();
+  std::vector<double> half_tan(n), dist(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 a = ring[i] - x, b = ring[(i + 1) % n] - x;
+    dist[i] = a.norm();
+    const double angle = std::atan2(a.cross(b).dot(normal), a.dot(b));
+    half_tan[i] = std::tan(0.5 * angle);
+  }
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!(dist[i] > 0)) {  // x is a vertex
+      w.assign(n, 0.0);
+      w[i] = 1;
+      return w;
+    }
+    w[i] = (half_tan[(i + n - 1) % n] + half_tan[i]) / dist[i];
+    sum += w[i];
+  }
+  for (auto& v : w) v /= sum;
+  return w;
 }
 
 class StructuredMesher {
@@ -302,8 +339,7 @@ class StructuredMesher {
       if (d_.blocks[b].kind == decompose::BlockKind::Swept) {
         std::string why;
         prisms_[b] = prism_topology(solids[b], 1e-3 * h_, why);
-        if (!prisms_[b])
-          throw StageError("hexmesh", "region " + std::to_string(b) + " is swept, but not as a straight extrusion: " + why);
+        if (!prisms_[b]) throw StageError("hexmesh", "region " + std::to_string(b) + " is swept, but not meshed: " + why);
         cubes_.emplace_back();
         continue;
       }
@@ -623,10 +659,43 @@ class StructuredMesher {
           border_column(tags[0], 2 * i + 1);
         }
         gmsh::model::mesh::getNodes(tags, xyz, uv, 2, surface, false, false);
+        // A straight extrusion moves the inner nodes with the corners. Otherwise each inner node
+        // moves, layer by layer, by the mean-value blend of its source border's moves (which
+        // keeps a translation, and an affine map, as they are); on the target it goes onto
+        // the target's plane.
+        std::vector<std::vector<Vec3>> moves;  // [layer][border node]
+        std::optional<gp_Pln> target_plane;
+        if (!p.straight) {
+          moves.assign(layers + 1, std::vector<Vec3>(border.size()));
+          for (int j = 0; j <= layers; ++j)
+            for (size_t i = 0; i < border.size(); ++i)
+              moves[j][i] = out_.mesh.nodes[side_node(border[i].first, border[i].second, j)] -
+                            out_.mesh.nodes[side_node(border[i].first, border[i].second, 0)];
+          target_plane = BRepAdaptor_Surface(p.target).Plane();
+        }
+        std::vector<Vec3> ring;
+        for (const auto& [k, i] : border) ring.push_back(out_.mesh.nodes[side_node(k, i, 0)]);
         for (size_t i = 0; i < tags.size(); ++i) {
           const Vec3 x(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
           auto& col = column[tags[i]];
-          for (int j = 0; j <= layers; ++j) col.push_back(new_node(x + p.shift * (static_cast<double>(j) / layers)));
+          if (p.straight) {
+            for (int j = 0; j <= layers; ++j) col.push_back(new_node(x + p.shift * (static_cast<double>(j) / layers)));
+            continue;
+          }
+          const std::vector<double> lambda = mean_value_coordinates(ring, x);
+          col.push_back(new_node(x));
+          for (int j = 1; j <= layers; ++j) {
+            Vec3 y = x;
+            for (size_t r = 0; r < ring.size(); ++r) y += lambda[r] * moves[j][r];
+            if (j == layers) {
+              const gp_Pnt g(y.x(), y.y(), y.z());
+              const gp_Dir& nz = target_plane->Axis().Direction();
+              const gp_Vec off(target_plane->Location(), g);
+              const double dz = off.X() * nz.X() + off.Y() * nz.Y() + off.Z() * nz.Z();
+              y -= dz * Vec3(nz.X(), nz.Y(), nz.Z());
+            }
+            col.push_back(new_node(y));
+          }
         }
       } catch (const StageError&) {
         throw;

@@ -508,18 +508,33 @@ TEST(HexMeshOnModelStrongDiffusion, PlateWithHolesStaysConformal) {
   EXPECT_GE(run.quality.min_scaled_jacobian, 0.3);
 }
 
-// A swept region that is no straight extrusion (the flip prism's twisted side) is not meshed
-// as one, and says why.
-TEST(StructuredMesher, TwistedSweepIsRefused) {
+// A swept region that is no straight extrusion (the flip prism: its section's third corner
+// moves as the twisted side opens) is meshed layer by layer, the inner nodes following the
+// side faces by mean-value coordinates: a valid, conformal mesh of the solid.
+TEST(StructuredMesher, TwistedSweepFollowsItsSides) {
   const auto solid = geometry::load_solid("builtin:flip_prism");
   const auto boundary = geometry::build_boundary_model(solid);
   const auto d = decompose::decompose_solid(solid, boundary, geometry::FaceSet{}, {});
   ASSERT_EQ(d.blocks.size(), 1u);
   ASSERT_EQ(d.count(decompose::BlockKind::Swept), 1);
-  try {
-    hexmesh::mesh_blocks_structured(d, boundary.diagonal / 25, 0.4);
-    FAIL() << "meshed";
-  } catch (const StageError& e) {
-    EXPECT_NE(std::string(e.what()).find("not as a straight extrusion"), std::string::npos) << e.what();
-  }
+  const double h = boundary.diagonal / 25;
+  const auto m = hexmesh::mesh_blocks_structured(d, h, 0.4);
+  geometry::ExactGeometry exact(solid, boundary);
+  const auto q = hexmesh::assess_quality(
+      m.mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); }, 0.25 * h);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_EQ(q.nonconformal_faces, 0);
+  std::cout << "flip prism as one twisted sweep: " << m.mesh.hexes.size() << " hexes, scaled Jacobian "
+            << q.min_scaled_jacobian << " / " << q.avg_scaled_jacobian << ", volume error "
+            << std::abs(q.volume - boundary.volume) / boundary.volume << "\n";
+  // The twisted side is met by bilinear quads: chords, not more.
+  EXPECT_NEAR(q.volume, boundary.volume, 2e-3 * boundary.volume);
+  EXPECT_NEAR(q.boundary_area, boundary.area, 2e-3 * boundary.area);
+  EXPECT_LE(q.max_boundary_distance / boundary.diagonal, 1e-3);
+  // Its 40° edge caps it at sin 40° = 0.64.
+  EXPECT_GE(q.min_scaled_jacobian, 0.5);
+  // The nodes of the target end are on its plane (z = length).
+  int on_target = 0;
+  for (const auto& x : m.mesh.nodes) on_target += std::abs(x.z() - boundary.bbox.max().z()) < 1e-9 * boundary.diagonal;
+  EXPECT_GT(on_target, 3);
 }
