@@ -329,21 +329,78 @@ void split_and_mesh(const MedialRun& medial, const geometry::FaceSet& cuts, cons
   r["time"]["hexmesh_s"] = t_mesh.seconds();
 }
 
-/// After the route's decomposition or meshing failed with `e`: the sweep route (a 2.5D part, or
-/// one sweep), else the corner split (a convex polyhedron with three faces at every corner).
-/// True when one of them meshed the solid into `run`; the report says which and why each
-/// other one does not apply (`sweep.why_not`, `corners.why_not` or `corners.failed`).
+hexmesh::MeshQuality quality_of(const MedialRun& medial, const hexmesh::BlockMesh& mesh) {
+  geometry::ExactGeometry exact(medial.solid, medial.boundary);
+  return hexmesh::assess_quality(
+      mesh.mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); }, 0.25 * mesh.size);
+}
+
+/// Whether mesh quality a beats b: a better worst hex (by more than 0.01), else a better mean.
+bool better(const hexmesh::MeshQuality& a, const hexmesh::MeshQuality& b) {
+  if (std::abs(a.min_scaled_jacobian - b.min_scaled_jacobian) > 0.01) return a.min_scaled_jacobian > b.min_scaled_jacobian;
+  return a.avg_scaled_jacobian > b.avg_scaled_jacobian;
+}
+
+/// The whole solid as one block, uncut (a twisted or tapered sweep, a warped box): its mesh
+/// when the solid is one mappable or swept region that meshes with no inverted hex.
+std::optional<hexmesh::BlockMesh> mesh_as_one_block(const MedialRun& medial, const RunOptions& options,
+                                                    const Context& ctx, decompose::Decomposition& blocks,
+                                                    nlohmann::json& r, hexmesh::MeshQuality& q) {
+  RunOptions uncut = options;
+  uncut.decompose.cut_concave = false;
+  uncut.decompose.cut_holes = false;
+  std::optional<hexmesh::BlockMesh> mesh;
+  try {
+    split_and_mesh(medial, geometry::FaceSet{}, uncut, ctx, blocks, mesh, r);
+  } catch (const StageError&) {
+    return std::nullopt;
+  }
+  if (!mesh || blocks.blocks.size() != 1) return std::nullopt;
+  q = quality_of(medial, *mesh);
+  if (q.inverted > 0 || q.nonconformal_faces > 0) return std::nullopt;
+  return mesh;
+}
+
+/// After the route's decomposition or meshing failed with `e`: the better of the solid as one
+/// block and the sweep route (a 2.5D part, or one sweep), else the corner split (a convex
+/// polyhedron with three faces at every corner). True when one of them meshed the solid into
+/// `run`; the report says which and why each other one does not apply (`sweep.why_not`,
+/// `corners.why_not` or `corners.failed`).
 bool mesh_by_fallback(PipelineRun& run, const StageError& e, const RunOptions& options, const Context& ctx) {
   const auto& medial = run.network.fields.medial;
   nlohmann::json& r = run.report();
   const std::string route = run.medial_route ? "medial" : "axis O-grid";
   if (!options.sweep_fallback) return false;
+  Stopwatch t_one;
+  decompose::Decomposition one_blocks;
+  nlohmann::json one_report = nlohmann::json::object();
+  hexmesh::MeshQuality one_quality;
+  auto one = mesh_as_one_block(medial, options, ctx, one_blocks, one_report, one_quality);
+  r["time"]["one_block_s"] = t_one.seconds();
   Stopwatch t_sweep;
   ctx.report("sweep", 0);
   std::string why_not;
-  if (auto swept = hexmesh::sweep_mesh(medial.solid, medial.boundary, options.mesh, why_not, ctx)) {
+  std::optional<hexmesh::SweptSolid> swept;
+  try {
+    swept = hexmesh::sweep_mesh(medial.solid, medial.boundary, options.mesh, why_not, ctx);
+  } catch (const StageError& failed) {
+    if (!one) throw;  // a 2.5D part whose cells Gmsh could not quad-mesh, and no other way
+    why_not = failed.what();
+  }
+  r["time"]["sweep_s"] = t_sweep.seconds();
+  if (one && (!swept || better(one_quality, quality_of(medial, swept->mesh)))) {
+    ctx.info(std::string("the decomposition failed (") + e.what() + "); meshed as one block instead");
+    r["route"] = route + ", then one block";
+    r["one_block"] = {{"because", e.what()}, {"kind", decompose::to_string(one_blocks.blocks[0].kind)}};
+    if (swept) r["sweep"] = {{"why_not", "the solid as one block meshes better"}};
+    else r["sweep"] = {{"why_not", why_not}};
+    r["blocks"] = one_report.at("blocks");
+    run.blocks = std::move(one_blocks);
+    run.mesh = std::move(one);
+    return true;
+  }
+  if (swept) {
     ctx.info(std::string("the decomposition failed (") + e.what() + "); swept instead");
-    r["time"]["sweep_s"] = t_sweep.seconds();
     r["route"] = route + ", then sweep";
     r["sweep"] = {{"because", e.what()},
                   {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "hexmesh/sweep_mesher.h"
 #include "decompose/corner_cuts.h"
 #include "geometry/ruled_faces.h"
 #include "hexmesh/block_mesher.h"
@@ -233,14 +234,27 @@ TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
 }
 
 // The flip prism: its Type-1 line's partition surfaces end inside the solid, so the medial
-// route does not split; it is one sweep between its end triangles.
-TEST(HexMeshSweepRoute, FlipPrismIsSweptAfterTheMedialRouteFails) {
+// route does not split. Uncut, it is one swept block between its end triangles (a twisted
+// one), which the structured mesher meshes better than the sweep route does.
+TEST(HexMeshSweepRoute, FlipPrismIsOneSweptBlockAfterTheMedialRouteFails) {
   const auto& run = pipeline_run("builtin:flip_prism");
   ASSERT_TRUE(run.failure.empty()) << run.failure;
   const auto& r = run.network.fields.medial.report;
-  EXPECT_EQ(r.at("route"), "medial, then sweep");
-  EXPECT_NE(r.at("sweep").at("because").get<std::string>().find("ends inside the solid"), std::string::npos);
-  EXPECT_EQ(r.at("sweep").at("cells"), 1);
+  EXPECT_EQ(r.at("route"), "medial, then one block");
+  EXPECT_NE(r.at("one_block").at("because").get<std::string>().find("ends inside the solid"), std::string::npos);
+  EXPECT_EQ(r.at("one_block").at("kind"), "swept");
+  EXPECT_EQ(r.at("sweep").at("why_not"), "the solid as one block meshes better");
+  EXPECT_EQ(run.blocks.count(decompose::BlockKind::Swept), 1);
+  // Against the sweep route's own mesh of it.
+  std::string why;
+  const auto swept = hexmesh::sweep_mesh(run.network.fields.medial.solid, run.network.fields.medial.boundary,
+                                         hexmesh::HexMeshParams{}, why, {});
+  ASSERT_TRUE(swept.has_value()) << why;
+  geometry::ExactGeometry exact(run.network.fields.medial.solid, run.network.fields.medial.boundary);
+  const auto qs = hexmesh::assess_quality(
+      swept->mesh.mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); }, 0.25 * swept->mesh.size);
+  EXPECT_GE(run.quality.min_scaled_jacobian, qs.min_scaled_jacobian - 0.01);
+  EXPECT_GT(run.quality.avg_scaled_jacobian, qs.avg_scaled_jacobian);
 }
 
 // A convex polyhedron with three faces at every corner that is no sweep (HexMe s04o, a
