@@ -663,18 +663,20 @@ class StructuredMesher {
         // moves, layer by layer, by the mean-value blend of its source border's moves (which
         // keeps a translation, and an affine map, as they are); on the target it goes onto
         // the target's plane.
+        std::vector<Vec3> ring;                // the source's border nodes
         std::vector<std::vector<Vec3>> moves;  // [layer][border node]
-        std::optional<gp_Pln> target_plane;
+        Vec3 plane_point = Vec3::Zero(), plane_normal = Vec3::Zero();
         if (!p.straight) {
+          for (const auto& [k, i] : border) ring.push_back(out_.mesh.nodes[side_node(k, i, 0)]);
           moves.assign(layers + 1, std::vector<Vec3>(border.size()));
           for (int j = 0; j <= layers; ++j)
             for (size_t i = 0; i < border.size(); ++i)
-              moves[j][i] = out_.mesh.nodes[side_node(border[i].first, border[i].second, j)] -
-                            out_.mesh.nodes[side_node(border[i].first, border[i].second, 0)];
-          target_plane = BRepAdaptor_Surface(p.target).Plane();
+              moves[j][i] = out_.mesh.nodes[side_node(border[i].first, border[i].second, j)] - ring[i];
+          const gp_Pln plane = BRepAdaptor_Surface(p.target).Plane();
+          const gp_Dir& nz = plane.Axis().Direction();
+          plane_point = to_vec(plane.Location());
+          plane_normal = Vec3(nz.X(), nz.Y(), nz.Z());
         }
-        std::vector<Vec3> ring;
-        for (const auto& [k, i] : border) ring.push_back(out_.mesh.nodes[side_node(k, i, 0)]);
         for (size_t i = 0; i < tags.size(); ++i) {
           const Vec3 x(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
           auto& col = column[tags[i]];
@@ -687,13 +689,7 @@ class StructuredMesher {
           for (int j = 1; j <= layers; ++j) {
             Vec3 y = x;
             for (size_t r = 0; r < ring.size(); ++r) y += lambda[r] * moves[j][r];
-            if (j == layers) {
-              const gp_Pnt g(y.x(), y.y(), y.z());
-              const gp_Dir& nz = target_plane->Axis().Direction();
-              const gp_Vec off(target_plane->Location(), g);
-              const double dz = off.X() * nz.X() + off.Y() * nz.Y() + off.Z() * nz.Z();
-              y -= dz * Vec3(nz.X(), nz.Y(), nz.Z());
-            }
+            if (j == layers) y -= (y - plane_point).dot(plane_normal) * plane_normal;
             col.push_back(new_node(y));
           }
         }
