@@ -541,14 +541,19 @@ TEST(StructuredMesher, TwistedSweepFollowsItsSides) {
   std::cout << "flip prism as one twisted sweep: " << m.mesh.hexes.size() << " hexes, scaled Jacobian "
             << q.min_scaled_jacobian << " / " << q.avg_scaled_jacobian << ", volume error "
             << std::abs(q.volume - boundary.volume) / boundary.volume << "\n";
-  // The twisted side is met by bilinear quads: chords, not more.
-  EXPECT_NEAR(q.volume, boundary.volume, 2e-3 * boundary.volume);
-  EXPECT_NEAR(q.boundary_area, boundary.area, 2e-3 * boundary.area);
+  // The twisted side is a ruled face (a bilinear patch), which the hexes' faces follow.
+  EXPECT_NEAR(q.volume, boundary.volume, 1e-5 * boundary.volume);
+  EXPECT_NEAR(q.boundary_area, boundary.area, 1e-5 * boundary.area);
   EXPECT_LE(q.max_boundary_distance / boundary.diagonal, 1e-3);
   // Its 40° edge caps it at sin 40° = 0.64.
   EXPECT_GE(q.min_scaled_jacobian, 0.5);
-  // The nodes of the target end are on its plane (z = length).
-  int on_target = 0;
-  for (const auto& x : m.mesh.nodes) on_target += std::abs(x.z() - boundary.bbox.max().z()) < 1e-9 * boundary.diagonal;
-  EXPECT_GT(on_target, 3);
+  // Every node of the last layer is on the target's plane (z = length): as many there as on
+  // the source's (z = 0).
+  int on_source = 0, on_target = 0;
+  for (const auto& x : m.mesh.nodes) {
+    on_source += std::abs(x.z() - boundary.bbox.min().z()) < 1e-9 * boundary.diagonal;
+    on_target += std::abs(x.z() - boundary.bbox.max().z()) < 1e-9 * boundary.diagonal;
+  }
+  EXPECT_GT(on_source, 3);
+  EXPECT_EQ(on_target, on_source);
 }
