@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
       const auto& b = report["blocks"];
       const auto& h = report["hex"];
       double total = 0;
-      for (const auto& [k, v] : report["time"].items()) total += v.get<double>();
+      for (const auto& [k, v] : report["time"].items())
+        if (v.is_number()) total += v.get<double>();
       std::cout << "blocks: " << b["count"] << " (" << b["mappable"] << " mappable, " << b["swept"] << " swept, "
                 << b["other"] << " other); hexes: " << h["count"] << ", scaled Jacobian min "
                 << h["min_scaled_jacobian"] << " avg " << h["avg_scaled_jacobian"] << ", " << h["inverted"]

@@ -97,6 +97,9 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
                                   {"touches", wp.touches.size()}};
   }
   r["time"]["medial_s"] = medial_s;
+  r["time"]["medial_steps"] = {{"sampling_s", m.times.sampling}, {"delaunay_s", m.times.delaunay},
+                               {"refine_s", m.times.refine},     {"topology_s", m.times.topology},
+                               {"remesh_s", m.times.remesh},     {"manifold_s", m.times.manifold}};
   r["time"]["check_s"] = t_check.seconds();
   return run;
 }

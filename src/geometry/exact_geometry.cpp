@@ -8,7 +8,10 @@
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <ElCLib.hxx>
 #include <ElSLib.hxx>
+#include <GeomAdaptor_Curve.hxx>
+#include <GeomAdaptor_Surface.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <BRepTools_WireExplorer.hxx>
@@ -196,11 +199,23 @@ class FaceClassifier {
   std::array<double, 4> range_{};       ///< the wires' u and v ranges
 };
 
+/// A surface whose closest points have a closed form; others go through OCCT's Extrema.
+enum class Analytic { None, Cylinder, Sphere };
+
+/// A local foot on a surface: parameters and distance.
+struct SurfaceExtremum {
+  double u = 0, v = 0, distance = 0;
+};
+
 struct FaceQuery {
   TopoDS_Face face;
   Handle(Geom_Surface) surface;
   bool plane = false;
   gp_Pln pln;
+  Analytic analytic = Analytic::None;
+  gp_Cylinder cylinder;
+  gp_Sphere sphere;
+  std::array<double, 4> bounds{};  ///< u0, u1, v0, v1 the projector accepts (the face's, widened)
   std::unique_ptr<GeomAPI_ProjectPointOnSurf> projector;
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
   std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
@@ -222,6 +237,9 @@ struct EdgeQuery {
   TopoDS_Edge edge;
   Handle(Geom_Curve) curve;
   double first = 0, last = 0;
+  GeomAbs_CurveType type = GeomAbs_OtherCurve;  ///< lines and circles are projected in closed form
+  gp_Lin line;
+  gp_Circ circle;
   std::unique_ptr<GeomAPI_ProjectPointOnCurve> projector;
 };
 
@@ -345,6 +363,10 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
     if (q.curve.IsNull()) continue;
     q.projector = std::make_unique<GeomAPI_ProjectPointOnCurve>();
     q.projector->Init(q.curve, q.first, q.last);
+    const GeomAdaptor_Curve adaptor(q.curve);
+    q.type = options_.analytic_projections ? adaptor.GetType() : GeomAbs_OtherCurve;
+    if (q.type == GeomAbs_Line) q.line = adaptor.Line();
+    else if (q.type == GeomAbs_Circle) q.circle = adaptor.Circle();
   }
   BRep_Builder builder;
   builder.MakeCompound(impl_->boundary);
@@ -364,6 +386,11 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
       q.projector = std::make_unique<GeomAPI_ProjectPointOnSurf>();
       const double du = 1e-6 * (u1 - u0), dv = 1e-6 * (v1 - v0);
       q.projector->Init(q.surface, u0 - du, u1 + du, v0 - dv, v1 + dv);
+      q.bounds = {u0 - du, u1 + du, v0 - dv, v1 + dv};
+      const GeomAdaptor_Surface adaptor(q.surface);
+      const GeomAbs_SurfaceType type = options_.analytic_projections ? adaptor.GetType() : GeomAbs_OtherSurface;
+      if (type == GeomAbs_Cylinder) q.analytic = Analytic::Cylinder, q.cylinder = adaptor.Cylinder();
+      else if (type == GeomAbs_Sphere) q.analytic = Analytic::Sphere, q.sphere = adaptor.Sphere();
     }
     q.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(q.face, 1e-9);
     q.normals = std::make_unique<BRepGProp_Face>(q.face);
@@ -407,6 +434,50 @@ double ExactGeometry::distance_to_boundary_fast(const Vec3& p) const {
 
 ExactGeometry::~ExactGeometry() = default;
 
+namespace {
+
+/// u moved by whole periods into [lo, lo + period).
+double in_period(double u, double lo, double period) {
+  double t = std::fmod(u - lo, period);
+  if (t < 0) t += period;
+  return lo + t;
+}
+
+/// The closest and farthest points of an analytic surface to p (the extrema OCCT's Extrema
+/// finds on it), kept if their parameters are inside the face's widened bounds; nearest first.
+/// None when p is on the axis or at the centre (infinitely many extrema, as OCCT says too).
+int analytic_extrema(const FaceQuery& q, const gp_Pnt& p, std::array<SurfaceExtremum, 2>& out) {
+  const gp_Ax3& ax = q.analytic == Analytic::Cylinder ? q.cylinder.Position() : q.sphere.Position();
+  const gp_Vec w(ax.Location(), p);
+  const double x = w.Dot(gp_Vec(ax.XDirection())), y = w.Dot(gp_Vec(ax.YDirection()));
+  const double z = w.Dot(gp_Vec(ax.Direction()));
+  const double rho = std::hypot(x, y);
+  const double two_pi = 2 * M_PI;
+  const auto& [ulo, uhi, vlo, vhi] = q.bounds;
+  int n = 0;
+  auto keep = [&](double u, double v, double d) {
+    u = in_period(u, ulo, two_pi);
+    if (u <= uhi && v >= vlo && v <= vhi) out[n++] = {u, v, d};
+  };
+  if (q.analytic == Analytic::Cylinder) {
+    const double R = q.cylinder.Radius();
+    if (rho <= 1e-12 * R) return 0;
+    const double u = std::atan2(y, x);
+    keep(u, z, std::abs(rho - R));
+    keep(u + M_PI, z, rho + R);
+  } else {
+    const double R = q.sphere.Radius(), len = std::hypot(rho, z);
+    if (len <= 1e-12 * R) return 0;
+    const double u = rho > 0 ? std::atan2(y, x) : 0.0, v = std::atan2(z, rho);
+    keep(u, v, std::abs(len - R));
+    keep(u + M_PI, -v, len + R);
+  }
+  if (n == 2 && out[1].distance < out[0].distance) std::swap(out[0], out[1]);
+  return n;
+}
+
+}  // namespace
+
 std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) const {
   const FaceQuery& q = impl_->faces[f.index()];
   const gp_Pnt gp = pnt(p);
@@ -428,6 +499,10 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
     double u, v;
     ElSLib::Parameters(q.pln, gp, u, v);
     consider(u, v, std::abs(gp_Vec(q.pln.Location(), gp).Dot(gp_Vec(q.pln.Axis().Direction()))));
+  } else if (q.analytic != Analytic::None) {
+    std::array<SurfaceExtremum, 2> ext;
+    const int n = analytic_extrema(q, gp, ext);
+    for (int k = 0; k < n; ++k) consider(ext[k].u, ext[k].v, ext[k].distance);
   } else {
     q.projector->Perform(gp);
     std::vector<std::pair<double, int>> order;  // nearest extrema first
@@ -445,9 +520,30 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
 std::optional<Foot> ExactGeometry::project_to_edge(EdgeId e, const Vec3& p) const {
   const EdgeQuery& q = impl_->edges[e.index()];
   if (!q.projector) return std::nullopt;
-  q.projector->Perform(pnt(p));
   std::optional<Foot> best;
   const double margin = 1e-9 * (q.last - q.first);
+  const gp_Pnt gp = pnt(p);
+  auto consider = [&](double t) {  // closed forms: a line's foot, a circle's nearest and farthest
+    if (t <= q.first + margin || t >= q.last - margin) return;
+    const gp_Pnt x = q.type == GeomAbs_Line ? ElCLib::Value(t, q.line) : ElCLib::Value(t, q.circle);
+    const double d = x.Distance(gp);
+    if (!best || d < best->distance) best = Foot{vec(x), d};
+  };
+  if (q.type == GeomAbs_Line) {
+    consider(ElCLib::Parameter(q.line, gp));
+    return best;
+  }
+  if (q.type == GeomAbs_Circle) {
+    const gp_Ax2& ax = q.circle.Position();
+    const gp_Vec w(ax.Location(), gp);
+    const double x = w.Dot(gp_Vec(ax.XDirection())), y = w.Dot(gp_Vec(ax.YDirection()));
+    if (std::hypot(x, y) <= 1e-12 * q.circle.Radius()) return std::nullopt;  // on the axis: every point
+    const double t = in_period(std::atan2(y, x), q.first, 2 * M_PI);
+    consider(t);
+    consider(in_period(t + M_PI, q.first, 2 * M_PI));
+    return best;
+  }
+  q.projector->Perform(gp);
   for (int k = 1; k <= q.projector->NbPoints(); ++k) {
     const double t = q.projector->Parameter(k);
     if (t <= q.first + margin || t >= q.last - margin) continue;
@@ -463,6 +559,10 @@ std::optional<std::pair<double, double>> surface_parameters(const FaceQuery& q, 
   double u, v;
   if (q.plane) {
     ElSLib::Parameters(q.pln, pnt(p), u, v);
+  } else if (q.analytic != Analytic::None) {
+    std::array<SurfaceExtremum, 2> ext;
+    if (analytic_extrema(q, pnt(p), ext) == 0) return std::nullopt;
+    u = ext[0].u, v = ext[0].v;
   } else {
     q.projector->Perform(pnt(p));
     if (q.projector->NbPoints() == 0) return std::nullopt;

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "medial/medial_internal.h"
+#include "medial/point_grid.h"
 
 namespace mhx::medial {
 
@@ -114,13 +115,16 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   const double diag = model.diagonal;
   mo.generators = gens.generators;
   mo.spacing = h;
+  auto clock = std::chrono::steady_clock::now();
   const std::vector<Sample> samples = sample_boundary(model, exact, gens, h, params.seed);
+  mo.times.sampling = seconds_since(clock);
   mo.samples = static_cast<int>(samples.size());
   if (samples.size() < 8) throw StageError("medial", "too few boundary samples; decrease the spacing");
   ctx.info("medial: " + std::to_string(samples.size()) + " boundary samples at spacing " + std::to_string(h));
   const RefinerPool pool(model, exact, gens, params);
   const Refiner& refiner = pool.first();
   VoronoiResult vor = voronoi_medial(samples, gens, pool.all(), model, ctx);
+  clock = std::chrono::steady_clock::now();
   mo.degeneracies = vor.degeneracies;
   const auto& balls = vor.balls;
 
@@ -232,14 +236,15 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
 
   // --- medial surfaces: Voronoi facets between two generators, fan-triangulated.
   std::map<std::pair<int, int>, std::vector<std::array<int, 3>>> sheet_tris;
+  std::vector<std::vector<int>> touched(balls.size());  // every generator a ball touches, merged ones too
+  for (size_t i = 0; i < balls.size(); ++i) {
+    touched[i] = generators_of(balls[i]);
+    touched[i].insert(touched[i].end(), balls[i].merged.begin(), balls[i].merged.end());
+    std::sort(touched[i].begin(), touched[i].end());
+  }
   for (const auto& f : vor.facets) {
     bool ok = true;
-    for (int b : f.ring) {
-      auto g = generators_of(balls[b]);
-      g.insert(g.end(), balls[b].merged.begin(), balls[b].merged.end());
-      std::sort(g.begin(), g.end());
-      ok = ok && contains(g, f.ga) && contains(g, f.gb);
-    }
+    for (int b : f.ring) ok = ok && contains(touched[b], f.ga) && contains(touched[b], f.gb);
     if (!ok) continue;
     std::vector<int> ring;
     for (int b : f.ring)
@@ -255,56 +260,52 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
       sheet_tris[{f.ga, f.gb}].push_back(t);
     }
   }
+  std::vector<int> first_tri(mo.points.size(), -1);  // per point: first triangle of the sheet using it
+  std::vector<int> local(mo.points.size(), -1);      // per point: its index in the sheet being built
   for (auto& [pair, tris] : sheet_tris) {
     // Connected components through shared points, and through points closer than 1.5 h:
     // a sheet narrower than a few sample spacings comes out of the Voronoi diagram in strips.
     UnionFind uf(tris.size());
-    std::map<int, int> first_tri;
+    std::vector<int> sheet_points;  // in point order, each with the first triangle using it
     for (size_t t = 0; t < tris.size(); ++t)
       for (int p : tris[t]) {
-        auto [it, fresh] = first_tri.emplace(p, static_cast<int>(t));
-        if (!fresh) uf.unite(it->second, static_cast<int>(t));
+        if (first_tri[p] < 0) first_tri[p] = static_cast<int>(t), sheet_points.push_back(p);
+        else uf.unite(first_tri[p], static_cast<int>(t));
       }
+    std::sort(sheet_points.begin(), sheet_points.end());
     {
-      const double gap = 1.5 * h;
-      std::vector<std::pair<int, int>> byx(first_tri.begin(), first_tri.end());  // (point, triangle)
-      std::sort(byx.begin(), byx.end(), [&](const auto& a, const auto& b) {
-        return mo.points[a.first].position.x() < mo.points[b.first].position.x();
+      std::vector<Vec3> where;
+      for (int p : sheet_points) where.push_back(mo.points[p].position);
+      PointGrid(where, 1.5 * h).for_each_close_pair([&](int a, int b) {
+        uf.unite(first_tri[sheet_points[a]], first_tri[sheet_points[b]]);
       });
-      for (size_t a = 0; a < byx.size(); ++a)
-        for (size_t b = a + 1; b < byx.size(); ++b) {
-          const Vec3& pa = mo.points[byx[a].first].position;
-          const Vec3& pb = mo.points[byx[b].first].position;
-          if (pb.x() - pa.x() > gap) break;
-          if (uf.find(byx[a].second) != uf.find(byx[b].second) && (pa - pb).norm() < gap)
-            uf.unite(byx[a].second, byx[b].second);
-        }
     }
-    std::map<int, std::vector<int>> comps;
+    for (int p : sheet_points) first_tri[p] = -1;
+std::map<int, std::vector<int>> comps;
     for (size_t t = 0; t < tris.size(); ++t) comps[uf.find(static_cast<int>(t))].push_back(static_cast<int>(t));
     for (auto& [root, list] : comps) {
       if (static_cast<int>(list.size()) < params.min_surface_triangles) continue;
       MedialSurface s;
       s.generators = {pair.first, pair.second};
-      std::map<int, int> local;
       std::set<EntityRef> ents;
       std::set<int> edges;
       for (int t : list) {
         std::array<int, 3> lt;
         for (int k = 0; k < 3; ++k) {
           const int p = tris[t][k];
-          auto [it, fresh] = local.emplace(p, static_cast<int>(s.points.size()));
-          if (fresh) {
+          if (local[p] < 0) {
+            local[p] = static_cast<int>(s.points.size());
             s.points.push_back(p);
             for (const auto& tv : mo.points[p].touches) ents.insert(tv.entity);
             if (point_edge[p] >= 0) edges.insert(point_edge[p]);
           }
-          lt[k] = it->second;
+          lt[k] = local[p];
         }
         const Vec3 &a = mo.points[tris[t][0]].position, &b = mo.points[tris[t][1]].position, &c = mo.points[tris[t][2]].position;
         s.area += 0.5 * (b - a).cross(c - a).norm();
         s.triangles.push_back(lt);
       }
+      for (int p : s.points) local[p] = -1;
       s.boundary_entities.assign(ents.begin(), ents.end());
       for (int e : edges) s.edges.emplace_back(e);
       mo.surfaces.push_back(std::move(s));
@@ -320,6 +321,9 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
   }
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
     for (auto e : mo.surfaces[s].edges) mo.edges[e.index()].surfaces.push_back(MedialSurfaceId(static_cast<int>(s)));
+  mo.times.delaunay = vor.delaunay_s;
+  mo.times.refine = vor.refine_s;
+  mo.times.topology = vor.facets_s + seconds_since(clock);
   return mo;
 }
 
@@ -347,15 +351,22 @@ MedialObject compute_medial_object(const geometry::BoundaryModel& model, const g
   const double h2 = std::max(params.thickness_fraction * wall, params.min_spacing * model.diagonal);
   if (std::isfinite(wall) && h2 < 0.8 * h) {
     ctx.info("medial: thinnest wall " + std::to_string(wall) + ", resampling at spacing " + std::to_string(h2));
+    const MedialTimes first = mo.times;
     mo = medial_pass(model, exact, gens, h2, params, ctx);
+    mo.times.sampling += first.sampling, mo.times.delaunay += first.delaunay, mo.times.refine += first.refine;
+    mo.times.topology += first.topology;
   }
   if (mo.degeneracies.empty() && mo.surfaces.empty())
     throw StageError("medial", "found no medial surface (" + std::to_string(mo.samples) + " samples); try a smaller --spacing");
   if (params.remesh && mo.degeneracies.empty()) {
+    const auto clock = std::chrono::steady_clock::now();
     const RefinerPool pool(model, exact, gens, params);
     remesh_sheets(mo, model, pool.all(), mo.spacing, ctx);
+    mo.times.remesh = seconds_since(clock);
   }
+  const auto clock = std::chrono::steady_clock::now();
   const int dropped = make_sheets_oriented_manifold(mo);
+  mo.times.manifold = seconds_since(clock);
   if (dropped > 0) ctx.info("medial: left out " + std::to_string(dropped) + " triangles to make the sheets oriented manifolds");
   return mo;
 }

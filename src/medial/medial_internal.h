@@ -3,6 +3,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <array>
+#include <chrono>
 #include <optional>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct Sample {
 struct GeneratorSet {
   std::vector<Generator> generators;
   std::vector<Box3> boxes;              ///< bounding box of each generator
+  std::vector<Box3> edge_boxes;         ///< bounding box of every boundary edge's polyline
   std::vector<int> face_generator;      ///< generator of each face
   std::vector<int> edge_generator;      ///< generator of each concave edge, else -1
   std::vector<int> vertex_generator;    ///< generator of each concave corner, else -1
@@ -98,7 +100,13 @@ struct VoronoiResult {
   std::vector<Facet> facets;
   std::vector<Degeneracy> degeneracies;
   int cells = 0;                                ///< finite Delaunay cells
+  double delaunay_s = 0, refine_s = 0, facets_s = 0;  ///< wall time of its three steps
 };
+
+/// Seconds since `start` on the steady clock.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 /// Runs fn(worker, i) for i in [0, n) on `workers` threads (worker w takes i ≡ w mod workers).
 /// Results must be stored by i, so that the outcome does not depend on the scheduling.

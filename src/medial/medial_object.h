@@ -66,6 +66,16 @@ struct Degeneracy {
   int count = 0;        ///< how many Voronoi vertices showed it
 };
 
+/// \brief Wall time of each step of the medial stage, seconds, summed over its passes.
+struct MedialTimes {
+  double sampling = 0;   ///< boundary samples
+  double delaunay = 0;   ///< 3D Delaunay triangulation of the samples
+  double refine = 0;     ///< exact refinement of the candidate Voronoi vertices
+  double topology = 0;   ///< Voronoi facets, medial vertices, edges and fan sheets
+  double remesh = 0;     ///< footprint maps: clean sheet meshes
+  double manifold = 0;   ///< making every sheet an oriented manifold
+};
+
 struct MedialObject {
   std::vector<Generator> generators;
   std::vector<MedialPoint> points;
@@ -75,6 +85,7 @@ struct MedialObject {
   std::vector<Degeneracy> degeneracies;         ///< empty when the medial object is generic
   double spacing = 0;                           ///< boundary sample spacing used (model units)
   int samples = 0;                              ///< number of boundary samples
+  MedialTimes times;                            ///< not part of the result: differs run to run
 };
 
 }  // namespace mhx::medial

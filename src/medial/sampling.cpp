@@ -25,14 +25,17 @@ GeneratorSet make_generators(const geometry::BoundaryModel& model) {
     out.boxes.push_back(model.faces[f].bbox);
   }
   out.edge_generator.assign(model.edges.size(), -1);
+  for (const auto& be : model.edges) {
+    Box3 b;
+    for (const auto& p : be.polyline) b.extend(p);
+    out.edge_boxes.push_back(b);
+  }
   for (size_t e = 0; e < model.edges.size(); ++e) {
     const auto& be = model.edges[e];
     if (be.degenerate || be.convexity != Convexity::Concave) continue;
     out.edge_generator[e] = static_cast<int>(out.generators.size());
     out.generators.push_back({EntityKind::Edge, {static_cast<std::int32_t>(e)}});
-    Box3 b;
-    for (const auto& p : be.polyline) b.extend(p);
-    out.boxes.push_back(b);
+    out.boxes.push_back(out.edge_boxes[e]);
   }
   out.vertex_generator.assign(model.vertices.size(), -1);
   for (size_t v = 0; v < model.vertices.size(); ++v) {
@@ -46,35 +49,62 @@ GeneratorSet make_generators(const geometry::BoundaryModel& model) {
 
 namespace {
 
-/// Uniform grid hash for the Poisson-disc rejection test.
-class GridHash {
+/// The accepted samples of one face, bucketed in cells as wide as the rejection radius, for
+/// the Poisson-disc test: a dense grid over the face's bounding box when that is small (every
+/// axis-aligned planar face), else a hash of the cells.
+class SampleGrid {
  public:
-  explicit GridHash(double cell) : cell_(cell) {}
+  SampleGrid(const Box3& box, double cell, std::size_t expected) : cell_(cell), lo_(box.min()) {
+    const Eigen::Array3d n = ((box.max() - box.min()).array() / cell).floor() + 1;
+    if (n.prod() <= 8.0 * static_cast<double>(expected) + 4096) {
+      dims_ = {static_cast<long>(n[0]), static_cast<long>(n[1]), static_cast<long>(n[2])};
+      dense_.assign(static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]), -1);
+    }
+  }
   bool near(const Vec3& p, double r) const {
     const auto k = key(p);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto it = cells_.find(pack(k[0] + dx, k[1] + dy, k[2] + dz));
-          if (it == cells_.end()) continue;
-          for (const Vec3& q : it->second)
-            if ((q - p).squaredNorm() < r * r) return true;
-        }
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz)
+          for (int i = head({k[0] + dx, k[1] + dy, k[2] + dz}); i >= 0; i = next_[i])
+            if ((points_[i] - p).squaredNorm() < r * r) return true;
     return false;
   }
   void add(const Vec3& p) {
     const auto k = key(p);
-    cells_[pack(k[0], k[1], k[2])].push_back(p);
+    int& h = slot(k);
+    next_.push_back(h);
+    h = static_cast<int>(points_.size());
+    points_.push_back(p);
   }
 
  private:
-  std::array<long, 3> key(const Vec3& p) const {
-    return {static_cast<long>(std::floor(p.x() / cell_)), static_cast<long>(std::floor(p.y() / cell_)),
-            static_cast<long>(std::floor(p.z() / cell_))};
+  using Key = std::array<long, 3>;
+  Key key(const Vec3& p) const {
+    return {static_cast<long>(std::floor((p.x() - lo_.x()) / cell_)), static_cast<long>(std::floor((p.y() - lo_.y()) / cell_)),
+            static_cast<long>(std::floor((p.z() - lo_.z()) / cell_))};
   }
-  static long pack(long x, long y, long z) { return (x * 73856093L) ^ (y * 19349663L) ^ (z * 83492791L); }
+  bool in_dense(const Key& k) const {
+    return k[0] >= 0 && k[1] >= 0 && k[2] >= 0 && k[0] < dims_[0] && k[1] < dims_[1] && k[2] < dims_[2];
+  }
+  long index(const Key& k) const { return (k[0] * dims_[1] + k[1]) * dims_[2] + k[2]; }
+  static long pack(const Key& k) { return (k[0] * 73856093L) ^ (k[1] * 19349663L) ^ (k[2] * 83492791L); }
+  int head(const Key& k) const {
+    if (!dense_.empty()) return in_dense(k) ? dense_[index(k)] : -1;
+    const auto it = hashed_.find(pack(k));
+    return it == hashed_.end() ? -1 : it->second;
+  }
+  int& slot(const Key& k) {
+    if (!dense_.empty() && in_dense(k)) return dense_[index(k)];
+    return hashed_.try_emplace(pack(k), -1).first->second;  // also points a little off the box
+  }
   double cell_;
-  std::unordered_map<long, std::vector<Vec3>> cells_;
+  Vec3 lo_;
+  Key dims_{0, 0, 0};
+  std::vector<int> dense_;                 ///< first point of each cell (dense mode)
+  std::unordered_map<long, int> hashed_;   ///< first point of each cell (hash mode, and strays)
+  std::vector<int> next_;                  ///< next point in the same cell
+  std::vector<Vec3> points_;
 };
 
 }  // namespace
@@ -90,7 +120,6 @@ std::vector<Sample> sample_boundary(const geometry::BoundaryModel& model, const 
   for (size_t f = 0; f < model.faces.size(); ++f) {
     std::mt19937_64 rng(seed * 1000003ULL + f);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
-    GridHash grid(rmin);
     const bool planar = model.faces[f].type == geometry::SurfaceType::Plane;
     // Candidates: 6 per disc area, thrown triangle by triangle, then shuffled.
     std::vector<std::pair<Vec3, Vec3>> cands;
@@ -110,6 +139,8 @@ std::vector<Sample> sample_boundary(const geometry::BoundaryModel& model, const 
       }
     }
     std::shuffle(cands.begin(), cands.end(), rng);
+    const Box3& box = model.faces[f].bbox;
+    SampleGrid grid(Box3(box.min().array() - rmin, box.max().array() + rmin), rmin, cands.size());
     for (auto& [p, n] : cands) {
       if (grid.near(p, rmin)) continue;
       Vec3 q = p, normal = n;

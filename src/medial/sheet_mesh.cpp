@@ -135,8 +135,7 @@ Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
       if (be.degenerate || be.seam || (member(be.faces[0]) && member(be.faces[1]))) continue;
       // Skip edges that cannot come closer than what is found (the polyline's box, widened
       // for the arcs between its points).
-      Box3 box;
-      for (const Vec3& p : be.polyline) box.extend(p);
+      const Box3& box = refiner.generators().edge_boxes[e.index()];
       const double margin = 0.05 * be.length + 1e-9 * model.diagonal;
       if ((c - c.cwiseMax(box.min()).cwiseMin(box.max())).norm() > n.d + margin) continue;
       if (const auto foot = refiner.exact().project_to_edge(e, c); foot && foot->distance < n.d)
@@ -308,8 +307,7 @@ int convex_rim_generator(const Refiner& refiner, int fa, const Vec3& q) {
     const FaceId other = be.faces[0].value == fa ? be.faces[1] : be.faces[0];
     const int g = refiner.generators().face_generator[other.index()];
     if (g < 0) continue;
-    Box3 box;
-    for (const Vec3& p : be.polyline) box.extend(p);
+    const Box3& box = refiner.generators().edge_boxes[e.index()];
     if ((q - q.cwiseMax(box.min()).cwiseMin(box.max())).norm() > 1e-3 * model.diagonal) continue;
     bool on = false;
     for (VertexId v : be.vertices) on = on || (model.vertices[v.index()].point - q).norm() < tol;
@@ -331,12 +329,20 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
   std::vector<char> drop(mo.surfaces.size(), 0);
   std::vector<MedialSurface> fresh;
 
+  // Each face that meshes some sheet of its own (see mesh_priority): its chart and its quality
+  // 2D mesh, the meshes in parallel (CGAL alone; the charts need OpenCASCADE, one thread).
+  struct FaceJob {
+    int ga = -1;
+    Chart chart;
+    std::vector<std::vector<Eigen::Vector2d>> loops;
+    Mesh2d mesh;
+    bool meshed = false;
+  };
+  std::vector<FaceJob> jobs;
   for (size_t ga = 0; ga < mo.generators.size(); ++ga) {
-    ctx.report("medial: re-meshing sheets", static_cast<double>(ga) / mo.generators.size());
     const Generator& gen = mo.generators[ga];
     if (gen.kind != EntityKind::Face) continue;
     const int fa = gen.members[0];
-    // Only if this face is the one to mesh some sheet of it (see mesh_priority).
     const auto mine = mesh_priority(mo, model, static_cast<int>(ga));
     bool wanted = false;
     for (const auto& [pair, list] : by_pair) {
@@ -344,19 +350,33 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       wanted = wanted || (other >= 0 && mine < mesh_priority(mo, model, other));
     }
     if (!wanted) continue;
-    Chart chart;
-    chart.face = FaceId(fa);
-    chart.planar = model.faces[fa].type == geometry::SurfaceType::Plane;
-    std::vector<std::vector<Eigen::Vector2d>> loops;
-    if (chart.planar) {
-      chart.P = plane_of(model.faces[fa]);
-      loops = face_loops(model, fa, chart.P);
+    FaceJob job;
+    job.ga = static_cast<int>(ga);
+    job.chart.face = FaceId(fa);
+    job.chart.planar = model.faces[fa].type == geometry::SurfaceType::Plane;
+    if (job.chart.planar) {
+      job.chart.P = plane_of(model.faces[fa]);
+      job.loops = face_loops(model, fa, job.chart.P);
     } else {
-      chart.fc = refiners.front()->exact().face_chart(FaceId(fa));
-      loops = chart.fc.wires;
+      job.chart.fc = refiners.front()->exact().face_chart(FaceId(fa));
+      job.loops = job.chart.fc.wires;
     }
-    Mesh2d m;
-    if (loops.empty() || !triangulate_loops_2d(loops, h, m)) continue;
+    if (!job.loops.empty()) jobs.push_back(std::move(job));
+  }
+  ctx.report("medial: meshing footprints", 0);
+  parallel_for(jobs.size(), refiners.size(), [&](size_t, size_t j) {
+    jobs[j].meshed = triangulate_loops_2d(jobs[j].loops, h, jobs[j].mesh);
+  }, 2);
+
+  for (size_t job_index = 0; job_index < jobs.size(); ++job_index) {
+    FaceJob& job = jobs[job_index];
+    ctx.report("medial: re-meshing sheets", static_cast<double>(job_index) / jobs.size());
+    if (!job.meshed) continue;
+    const size_t ga = static_cast<size_t>(job.ga);
+    const int fa = mo.generators[ga].members[0];
+    const auto mine = mesh_priority(mo, model, static_cast<int>(ga));
+    const Chart& chart = job.chart;
+    Mesh2d& m = job.mesh;
     std::vector<FootprintMap> maps;
     for (const Refiner* r : refiners) maps.emplace_back(mo, model, *r, static_cast<int>(ga), chart);
 

@@ -56,22 +56,25 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
   for (size_t i = 0; i < samples.size(); ++i)
     pts.emplace_back(Point(samples[i].p.x(), samples[i].p.y(), samples[i].p.z()), static_cast<int>(i));
   ctx.report("medial: Delaunay", 0);
+  auto clock = std::chrono::steady_clock::now();
   Delaunay dt(pts.begin(), pts.end());
+  out.delaunay_s = seconds_since(clock);
+  clock = std::chrono::steady_clock::now();
   out.cells = static_cast<int>(dt.number_of_finite_cells());
 
   // Deterministic cell order: sort handles by their sorted vertex sample indices.
-  std::vector<Delaunay::Cell_handle> cells;
-  cells.reserve(dt.number_of_finite_cells());
+  std::vector<std::pair<std::array<int, 4>, Delaunay::Cell_handle>> keyed;
+  keyed.reserve(dt.number_of_finite_cells());
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     c->info() = -1;
-    cells.push_back(c);
-  }
-  auto key = [](Delaunay::Cell_handle c) {
     std::array<int, 4> k{c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()};
     std::sort(k.begin(), k.end());
-    return k;
-  };
-  std::sort(cells.begin(), cells.end(), [&](auto a, auto b) { return key(a) < key(b); });
+    keyed.emplace_back(k, c);
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Delaunay::Cell_handle> cells;
+  cells.reserve(keyed.size());
+  for (const auto& [k, c] : keyed) cells.push_back(c);
 
   std::map<int, Degeneracy> degenerate;  // by face
   const double diag = model.diagonal;
@@ -128,6 +131,8 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
     if (w == 0 && j % 4096 == 0) ctx.report("medial: refining Voronoi vertices", static_cast<double>(j) / jobs.size());
     refined[j] = refiners[w]->refine(jobs[j].c, jobs[j].gset);
   });
+  out.refine_s = seconds_since(clock);
+  clock = std::chrono::steady_clock::now();
   for (size_t j = 0; j < jobs.size(); ++j) {
     if (!refined[j].valid) continue;
     cells[jobs[j].cell]->info() = static_cast<int>(out.balls.size());
@@ -169,6 +174,7 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
   std::sort(out.facets.begin(), out.facets.end(), [](const auto& a, const auto& b) {
     return std::tie(a.ga, a.gb, a.ring) < std::tie(b.ga, b.gb, b.ring);
   });
+  out.facets_s = seconds_since(clock);
   return out;
 }
 

@@ -208,6 +208,58 @@ TEST(Geometry, PolygonClassifierAgreesWithOpenCascade) {
   }
 }
 
+// The closed-form projections (cylinders, spheres, lines, circles) must give OpenCASCADE's
+// Extrema answers: the same foot or none, for points all over the bounding box, inside and
+// outside, near the axes and beyond the faces' parameter ranges.
+TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
+  std::vector<std::string> inputs = {"builtin:plate_holes", "builtin:block_hole", "builtin:disc",
+                                     "builtin:plate_cyl_boss"};
+  for (const auto& m : test::hexme_generic()) inputs.push_back(test::model_path("hexme/" + m));
+  for (const auto& m : test::hexme_degenerate()) inputs.push_back(test::model_path("hexme/" + m));
+  int curved_faces = 0, curved_edges = 0;
+  for (const auto& input : inputs) {
+    SCOPED_TRACE(input);
+    const Solid s = load_solid(input);
+    const BoundaryModel m = build_boundary_model(s);
+    ExactGeometry fast(s, m, ExactGeometryOptions{.analytic_projections = true});
+    ExactGeometry reference(s, m, ExactGeometryOptions{.analytic_projections = false});
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const Vec3 lo = m.bbox.min().array() - 0.1 * m.diagonal, span = m.bbox.sizes().array() + 0.2 * m.diagonal;
+    auto same = [&](const std::optional<Foot>& a, const std::optional<Foot>& b) {
+      if (a.has_value() != b.has_value()) return false;
+      return !a || (std::abs(a->distance - b->distance) <= 1e-10 * m.diagonal &&
+                    (a->point - b->point).norm() <= 1e-8 * m.diagonal && a->behind == b->behind);
+    };
+    for (size_t f = 0; f < m.faces.size(); ++f) {
+      const auto type = m.faces[f].type;
+      if (type != SurfaceType::Cylinder && type != SurfaceType::Sphere) continue;
+      ++curved_faces;
+      for (int k = 0; k < 200; ++k) {
+        const Vec3 p = lo + Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(span);
+        const auto a = fast.project_to_face(FaceId(static_cast<int>(f)), p);
+        const auto b = reference.project_to_face(FaceId(static_cast<int>(f)), p);
+        EXPECT_TRUE(same(a, b)) << "face " << f << " at " << p.transpose() << ": " << (a ? a->distance : -1) << " vs "
+                                << (b ? b->distance : -1);
+        EXPECT_LE((fast.face_normal(FaceId(static_cast<int>(f)), p) -
+                   reference.face_normal(FaceId(static_cast<int>(f)), p)).norm(), 1e-8);
+      }
+    }
+    for (size_t e = 0; e < m.edges.size(); ++e) {
+      if (m.edges[e].degenerate) continue;
+      ++curved_edges;
+      for (int k = 0; k < 50; ++k) {
+        const Vec3 p = lo + Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(span);
+        const auto a = fast.project_to_edge(EdgeId(static_cast<int>(e)), p);
+        const auto b = reference.project_to_edge(EdgeId(static_cast<int>(e)), p);
+        EXPECT_TRUE(same(a, b)) << "edge " << e << " at " << p.transpose();
+      }
+    }
+  }
+  EXPECT_GT(curved_faces, 10);
+  EXPECT_GT(curved_edges, 100);
+}
+
 TEST(Geometry, BadInputGivesOneClearLine) {
   expect_input_error("/nonexistent/part.step", "file not found");
   expect_input_error(temp_file("empty.step", ""), "empty");
