@@ -57,7 +57,7 @@ void BM_MedialNoRemesh(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_MedialNoRemesh)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MedialNoRemesh)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Delaunay)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MedialStage)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MedialStage)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -9,6 +9,11 @@
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <ElCLib.hxx>
+#include <Extrema_ExtPElC.hxx>
+#include <Extrema_ExtPElS.hxx>
+#include <Extrema_POnCurv.hxx>
+#include <Extrema_POnSurf.hxx>
+#include <Precision.hxx>
 #include <ElSLib.hxx>
 #include <GeomAdaptor_Curve.hxx>
 #include <GeomAdaptor_Surface.hxx>
@@ -199,12 +204,12 @@ class FaceClassifier {
   std::array<double, 4> range_{};       ///< the wires' u and v ranges
 };
 
-/// A surface whose closest points have a closed form; others go through OCCT's Extrema.
-enum class Analytic { None, Cylinder, Sphere };
+/// An elementary surface, whose extrema OCCT's Extrema_ExtPElS computes in closed form.
+enum class Analytic { None, Cylinder, Cone, Sphere, Torus };
 
 /// A local foot on a surface: parameters and distance.
 struct SurfaceExtremum {
-  double u = 0, v = 0, distance = 0;
+  double u = 0, v = 0, distance = 0, squared = 0;
 };
 
 struct FaceQuery {
@@ -214,8 +219,13 @@ struct FaceQuery {
   gp_Pln pln;
   Analytic analytic = Analytic::None;
   gp_Cylinder cylinder;
+  gp_Cone cone;
   gp_Sphere sphere;
+  gp_Torus torus;
   std::array<double, 4> bounds{};  ///< u0, u1, v0, v1 the projector accepts (the face's, widened)
+  bool u_periodic = false, v_periodic = false;
+  double u_period = 0, v_period = 0;
+  std::unique_ptr<Extrema_ExtPElS> elementary;  ///< the closed-form extrema, without the adaptor
   std::unique_ptr<GeomAPI_ProjectPointOnSurf> projector;
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
   std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
@@ -240,6 +250,9 @@ struct EdgeQuery {
   GeomAbs_CurveType type = GeomAbs_OtherCurve;  ///< lines and circles are projected in closed form
   gp_Lin line;
   gp_Circ circle;
+  double tol_u = 0;                              ///< parameter tolerance (OCCT's resolution of 1e-7)
+  double period = 0;                             ///< of a periodic curve, else 0
+  std::unique_ptr<Extrema_ExtPElC> elementary;
   std::unique_ptr<GeomAPI_ProjectPointOnCurve> projector;
 };
 
@@ -367,6 +380,10 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
     q.type = options_.analytic_projections ? adaptor.GetType() : GeomAbs_OtherCurve;
     if (q.type == GeomAbs_Line) q.line = adaptor.Line();
     else if (q.type == GeomAbs_Circle) q.circle = adaptor.Circle();
+    else q.type = GeomAbs_OtherCurve;
+    q.tol_u = adaptor.Resolution(Precision::Confusion());
+    if (adaptor.IsPeriodic()) q.period = adaptor.Period();
+    q.elementary = std::make_unique<Extrema_ExtPElC>();
   }
   BRep_Builder builder;
   builder.MakeCompound(impl_->boundary);
@@ -390,7 +407,13 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
       const GeomAdaptor_Surface adaptor(q.surface);
       const GeomAbs_SurfaceType type = options_.analytic_projections ? adaptor.GetType() : GeomAbs_OtherSurface;
       if (type == GeomAbs_Cylinder) q.analytic = Analytic::Cylinder, q.cylinder = adaptor.Cylinder();
+      else if (type == GeomAbs_Cone) q.analytic = Analytic::Cone, q.cone = adaptor.Cone();
       else if (type == GeomAbs_Sphere) q.analytic = Analytic::Sphere, q.sphere = adaptor.Sphere();
+      else if (type == GeomAbs_Torus) q.analytic = Analytic::Torus, q.torus = adaptor.Torus();
+      q.u_periodic = adaptor.IsUPeriodic(), q.v_periodic = adaptor.IsVPeriodic();  // as GeomAPI's adaptor sees it
+      if (q.u_periodic) q.u_period = adaptor.UPeriod();
+      if (q.v_periodic) q.v_period = adaptor.VPeriod();
+      if (q.analytic != Analytic::None) q.elementary = std::make_unique<Extrema_ExtPElS>();
     }
     q.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(q.face, 1e-9);
     q.normals = std::make_unique<BRepGProp_Face>(q.face);
@@ -436,43 +459,33 @@ ExactGeometry::~ExactGeometry() = default;
 
 namespace {
 
-/// u moved by whole periods into [lo, lo + period).
-double in_period(double u, double lo, double period) {
-  double t = std::fmod(u - lo, period);
-  if (t < 0) t += period;
-  return lo + t;
-}
-
-/// The closest and farthest points of an analytic surface to p (the extrema OCCT's Extrema
-/// finds on it), kept if their parameters are inside the face's widened bounds; nearest first.
-/// None when p is on the axis or at the centre (infinitely many extrema, as OCCT says too).
-int analytic_extrema(const FaceQuery& q, const gp_Pnt& p, std::array<SurfaceExtremum, 2>& out) {
-  const gp_Ax3& ax = q.analytic == Analytic::Cylinder ? q.cylinder.Position() : q.sphere.Position();
-  const gp_Vec w(ax.Location(), p);
-  const double x = w.Dot(gp_Vec(ax.XDirection())), y = w.Dot(gp_Vec(ax.YDirection()));
-  const double z = w.Dot(gp_Vec(ax.Direction()));
-  const double rho = std::hypot(x, y);
-  const double two_pi = 2 * M_PI;
-  const auto& [ulo, uhi, vlo, vhi] = q.bounds;
-  int n = 0;
-  auto keep = [&](double u, double v, double d) {
-    u = in_period(u, ulo, two_pi);
-    if (u <= uhi && v >= vlo && v <= vhi) out[n++] = {u, v, d};
-  };
-  if (q.analytic == Analytic::Cylinder) {
-    const double R = q.cylinder.Radius();
-    if (rho <= 1e-12 * R) return 0;
-    const double u = std::atan2(y, x);
-    keep(u, z, std::abs(rho - R));
-    keep(u + M_PI, z, rho + R);
-  } else {
-    const double R = q.sphere.Radius(), len = std::hypot(rho, z);
-    if (len <= 1e-12 * R) return 0;
-    const double u = rho > 0 ? std::atan2(y, x) : 0.0, v = std::atan2(z, rho);
-    keep(u, v, std::abs(len - R));
-    keep(u + M_PI, -v, len + R);
+/// The extrema of an elementary surface from OCCT's closed-form Extrema_ExtPElS, filtered the
+/// way GeomAPI_ProjectPointOnSurf does (parameters moved by periods into the face's widened
+/// bounds, kept within PConfusion of them): the same answers, to the last bit, without the
+/// adaptor and the sequences around it. Returns how many it kept (at most 2 for a cylinder,
+/// cone or sphere, 4 for a torus); none when OCCT finds infinitely many (a point on the axis).
+int analytic_extrema(const FaceQuery& q, const gp_Pnt& p, std::array<SurfaceExtremum, 4>& out) {
+  Extrema_ExtPElS& ext = *q.elementary;
+  const double tol = Precision::Confusion();
+  switch (q.analytic) {
+    case Analytic::Cylinder: ext.Perform(p, q.cylinder, tol); break;
+    case Analytic::Cone: ext.Perform(p, q.cone, tol); break;
+    case Analytic::Sphere: ext.Perform(p, q.sphere, tol); break;
+    case Analytic::Torus: ext.Perform(p, q.torus, tol); break;
+    case Analytic::None: return 0;
   }
-  if (n == 2 && out[1].distance < out[0].distance) std::swap(out[0], out[1]);
+  if (!ext.IsDone()) return 0;
+  const auto& [ulo, uhi, vlo, vhi] = q.bounds;
+  const double tol_uv = Precision::PConfusion();
+  int n = 0;
+  for (int k = 1; k <= ext.NbExt() && n < 4; ++k) {
+    double u, v;
+    ext.Point(k).Parameter(u, v);
+    if (q.u_periodic) u = ElCLib::InPeriod(u, ulo, ulo + q.u_period);
+    if (q.v_periodic) v = ElCLib::InPeriod(v, vlo, vlo + q.v_period);
+    if (ulo - u <= tol_uv && u - uhi <= tol_uv && vlo - v <= tol_uv && v - vhi <= tol_uv)
+      out[n++] = {u, v, std::sqrt(ext.SquareDistance(k)), ext.SquareDistance(k)};
+  }
   return n;
 }
 
@@ -500,9 +513,12 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
     ElSLib::Parameters(q.pln, gp, u, v);
     consider(u, v, std::abs(gp_Vec(q.pln.Location(), gp).Dot(gp_Vec(q.pln.Axis().Direction()))));
   } else if (q.analytic != Analytic::None) {
-    std::array<SurfaceExtremum, 2> ext;
+    std::array<SurfaceExtremum, 4> ext;
     const int n = analytic_extrema(q, gp, ext);
-    for (int k = 0; k < n; ++k) consider(ext[k].u, ext[k].v, ext[k].distance);
+    std::array<std::pair<double, int>, 4> order;  // nearest extrema first, as below
+    for (int k = 0; k < n; ++k) order[k] = {ext[k].distance, k};
+    std::sort(order.begin(), order.begin() + n);
+    for (int k = 0; k < n; ++k) consider(ext[order[k].second].u, ext[order[k].second].v, order[k].first);
   } else {
     q.projector->Perform(gp);
     std::vector<std::pair<double, int>> order;  // nearest extrema first
@@ -523,24 +539,21 @@ std::optional<Foot> ExactGeometry::project_to_edge(EdgeId e, const Vec3& p) cons
   std::optional<Foot> best;
   const double margin = 1e-9 * (q.last - q.first);
   const gp_Pnt gp = pnt(p);
-  auto consider = [&](double t) {  // closed forms: a line's foot, a circle's nearest and farthest
-    if (t <= q.first + margin || t >= q.last - margin) return;
-    const gp_Pnt x = q.type == GeomAbs_Line ? ElCLib::Value(t, q.line) : ElCLib::Value(t, q.circle);
-    const double d = x.Distance(gp);
-    if (!best || d < best->distance) best = Foot{vec(x), d};
-  };
-  if (q.type == GeomAbs_Line) {
-    consider(ElCLib::Parameter(q.line, gp));
-    return best;
-  }
-  if (q.type == GeomAbs_Circle) {
-    const gp_Ax2& ax = q.circle.Position();
-    const gp_Vec w(ax.Location(), gp);
-    const double x = w.Dot(gp_Vec(ax.XDirection())), y = w.Dot(gp_Vec(ax.YDirection()));
-    if (std::hypot(x, y) <= 1e-12 * q.circle.Radius()) return std::nullopt;  // on the axis: every point
-    const double t = in_period(std::atan2(y, x), q.first, 2 * M_PI);
-    consider(t);
-    consider(in_period(t + M_PI, q.first, 2 * M_PI));
+  if (q.type == GeomAbs_Line || q.type == GeomAbs_Circle) {
+    // OCCT's closed-form extrema, filtered as GeomAPI_ProjectPointOnCurve does (periodic
+    // parameters moved into [first, first + period), kept within the resolution of the range).
+    Extrema_ExtPElC& ext = *q.elementary;
+    if (q.type == GeomAbs_Line) ext.Perform(gp, q.line, Precision::Confusion(), q.first, q.last);
+    else ext.Perform(gp, q.circle, Precision::Confusion(), q.first, q.last);
+    if (!ext.IsDone()) return std::nullopt;
+    for (int k = 1; k <= ext.NbExt(); ++k) {
+      double t = ext.Point(k).Parameter();
+      if (q.period > 0) t = ElCLib::InPeriod(t, q.first, q.first + q.period);
+      if (t < q.first - q.tol_u || t > q.last + q.tol_u) continue;
+      if (t <= q.first + margin || t >= q.last - margin) continue;
+      const double d = std::sqrt(ext.SquareDistance(k));
+      if (!best || d < best->distance) best = Foot{vec(ext.Point(k).Value()), d};
+    }
     return best;
   }
   q.projector->Perform(gp);
@@ -560,9 +573,13 @@ std::optional<std::pair<double, double>> surface_parameters(const FaceQuery& q, 
   if (q.plane) {
     ElSLib::Parameters(q.pln, pnt(p), u, v);
   } else if (q.analytic != Analytic::None) {
-    std::array<SurfaceExtremum, 2> ext;
-    if (analytic_extrema(q, pnt(p), ext) == 0) return std::nullopt;
-    u = ext[0].u, v = ext[0].v;
+    std::array<SurfaceExtremum, 4> ext;
+    const int n = analytic_extrema(q, pnt(p), ext);
+    if (n == 0) return std::nullopt;
+    int lowest = 0;  // the first of the nearest, as LowerDistanceParameters picks
+    for (int k = 1; k < n; ++k)
+      if (ext[k].squared < ext[lowest].squared) lowest = k;
+    u = ext[lowest].u, v = ext[lowest].v;
   } else {
     q.projector->Perform(pnt(p));
     if (q.projector->NbPoints() == 0) return std::nullopt;

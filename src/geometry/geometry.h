@@ -60,11 +60,11 @@ struct ExactGeometryOptions {
   /// classifier only next to the border). Off: OpenCASCADE decides every query (slow; the
   /// reference in tests).
   bool polygon_classifier = true;
-  /// Project onto cylinders, spheres, lines and circles in closed form (OpenCASCADE's Extrema
-  /// for every other curve and surface): the same feet to 1e-10 of the diagonal, 1.5-2x faster
-  /// medial stage on curved parts. Off by default until the network copes with last-digit
-  /// changes of the medial object (three models' networks change; see the README).
-  bool analytic_projections = false;
+  /// Project onto elementary surfaces (cylinders, cones, spheres, tori) and curves (lines,
+  /// circles) through OCCT's closed-form extrema directly, without GeomAPI's adaptors and
+  /// sequences: the same answers to the last bit, a 1.2-1.5x faster medial stage on curved
+  /// parts. Off: GeomAPI for all (the reference in tests).
+  bool analytic_projections = true;
 };
 
 /// \brief Exact closest-point queries on the CAD geometry of a solid.

@@ -208,9 +208,10 @@ TEST(Geometry, PolygonClassifierAgreesWithOpenCascade) {
   }
 }
 
-// The closed-form projections (cylinders, spheres, lines, circles) must give OpenCASCADE's
-// Extrema answers: the same foot or none, for points all over the bounding box, inside and
-// outside, near the axes and beyond the faces' parameter ranges.
+// The closed-form projections (OCCT's elementary extrema without the adaptor around them:
+// cylinders, cones, spheres, tori, lines, circles) must give GeomAPI's answers to the last bit,
+// so that turning them on changes no result: points all over the bounding box, inside and
+// outside, beyond the faces' parameter ranges.
 TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
   std::vector<std::string> inputs = {"builtin:plate_holes", "builtin:block_hole", "builtin:disc",
                                      "builtin:plate_cyl_boss"};
@@ -228,12 +229,11 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
     const Vec3 lo = m.bbox.min().array() - 0.1 * m.diagonal, span = m.bbox.sizes().array() + 0.2 * m.diagonal;
     auto same = [&](const std::optional<Foot>& a, const std::optional<Foot>& b) {
       if (a.has_value() != b.has_value()) return false;
-      return !a || (std::abs(a->distance - b->distance) <= 1e-10 * m.diagonal &&
-                    (a->point - b->point).norm() <= 1e-8 * m.diagonal && a->behind == b->behind);
+      return !a || (a->distance == b->distance && a->point == b->point && a->behind == b->behind);
     };
     for (size_t f = 0; f < m.faces.size(); ++f) {
       const auto type = m.faces[f].type;
-      if (type != SurfaceType::Cylinder && type != SurfaceType::Sphere) continue;
+      if (type == SurfaceType::Plane || type == SurfaceType::Other) continue;
       ++curved_faces;
       for (int k = 0; k < 200; ++k) {
         const Vec3 p = lo + Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(span);
@@ -241,8 +241,23 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
         const auto b = reference.project_to_face(FaceId(static_cast<int>(f)), p);
         EXPECT_TRUE(same(a, b)) << "face " << f << " at " << p.transpose() << ": " << (a ? a->distance : -1) << " vs "
                                 << (b ? b->distance : -1);
-        EXPECT_LE((fast.face_normal(FaceId(static_cast<int>(f)), p) -
-                   reference.face_normal(FaceId(static_cast<int>(f)), p)).norm(), 1e-8);
+        EXPECT_EQ(fast.face_normal(FaceId(static_cast<int>(f)), p), reference.face_normal(FaceId(static_cast<int>(f)), p));
+      }
+      // Points just inside, next to the face's mesh nodes (many on its border): where the
+      // medial stage asks.
+      int near = 0;
+      for (size_t t = 0; t < m.mesh.triangles.size() && near < 300; ++t) {
+        if (m.mesh.triangle_face[t].index() != static_cast<int>(f)) continue;
+        for (int corner = 0; corner < 3; ++corner, ++near) {
+          const Vec3 node = m.mesh.points[m.mesh.triangles[t][corner]];
+          const Vec3 n = reference.face_normal(FaceId(static_cast<int>(f)), node);
+          for (double depth : {1e-9, 1e-4, 1e-2, 0.2}) {
+            const Vec3 p = node - depth * m.diagonal * n;
+            EXPECT_TRUE(same(fast.project_to_face(FaceId(static_cast<int>(f)), p),
+                             reference.project_to_face(FaceId(static_cast<int>(f)), p)))
+                << "face " << f << " at " << p.transpose();
+          }
+        }
       }
     }
     for (size_t e = 0; e < m.edges.size(); ++e) {
@@ -253,6 +268,12 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
         const auto a = fast.project_to_edge(EdgeId(static_cast<int>(e)), p);
         const auto b = reference.project_to_edge(EdgeId(static_cast<int>(e)), p);
         EXPECT_TRUE(same(a, b)) << "edge " << e << " at " << p.transpose();
+      }
+      for (const Vec3& node : m.edges[e].polyline) {  // next to the edge, its ends included
+        const Vec3 p = node + 1e-4 * m.diagonal * Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        EXPECT_TRUE(same(fast.project_to_edge(EdgeId(static_cast<int>(e)), p),
+                         reference.project_to_edge(EdgeId(static_cast<int>(e)), p)))
+            << "edge " << e << " at " << p.transpose();
       }
     }
   }
