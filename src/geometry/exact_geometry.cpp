@@ -481,8 +481,18 @@ int analytic_extrema(const FaceQuery& q, const gp_Pnt& p, std::array<SurfaceExtr
   for (int k = 1; k <= ext.NbExt() && n < 4; ++k) {
     double u, v;
     ext.Point(k).Parameter(u, v);
-    if (q.u_periodic) u = ElCLib::InPeriod(u, ulo, ulo + q.u_period);
-    if (q.v_periodic) v = ElCLib::InPeriod(v, vlo, vlo + q.v_period);
+    // As Extrema_ExtPS::TreatSolution: into the period from the lower bound, then one period
+    // back or forth if that leaves the range of a face that covers less than a period.
+    if (q.u_periodic) {
+      u = ElCLib::InPeriod(u, ulo, ulo + q.u_period);
+      if (u > uhi + tol_uv) u -= q.u_period;
+      if (u < ulo - tol_uv) u += q.u_period;
+    }
+    if (q.v_periodic) {
+      v = ElCLib::InPeriod(v, vlo, vlo + q.v_period);
+      if (v > vhi + tol_uv) v -= q.v_period;
+      if (v < vlo - tol_uv) v += q.v_period;
+    }
     if (ulo - u <= tol_uv && u - uhi <= tol_uv && vlo - v <= tol_uv && v - vhi <= tol_uv)
       out[n++] = {u, v, std::sqrt(ext.SquareDistance(k)), ext.SquareDistance(k)};
   }

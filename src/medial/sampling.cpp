@@ -90,7 +90,8 @@ class SampleGrid {
   long index(const Key& k) const { return (k[0] * dims_[1] + k[1]) * dims_[2] + k[2]; }
   static long pack(const Key& k) { return (k[0] * 73856093L) ^ (k[1] * 19349663L) ^ (k[2] * 83492791L); }
   int head(const Key& k) const {
-    if (!dense_.empty()) return in_dense(k) ? dense_[index(k)] : -1;
+    if (!dense_.empty() && in_dense(k)) return dense_[index(k)];
+    if (hashed_.empty()) return -1;
     const auto it = hashed_.find(pack(k));
     return it == hashed_.end() ? -1 : it->second;
   }

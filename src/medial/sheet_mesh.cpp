@@ -5,6 +5,7 @@
 // of A is labelled, triangles straddling two labels are cut at the exact switch points found
 // by bisection (marching triangles), and every vertex is lifted onto the exact sheet.
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -364,9 +365,16 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
     if (!job.loops.empty()) jobs.push_back(std::move(job));
   }
   ctx.report("medial: meshing footprints", 0);
+  std::vector<std::exception_ptr> failed(jobs.size());  // parallel_for's work must not throw
   parallel_for(jobs.size(), refiners.size(), [&](size_t, size_t j) {
-    jobs[j].meshed = triangulate_loops_2d(jobs[j].loops, h, jobs[j].mesh);
+    try {
+      jobs[j].meshed = triangulate_loops_2d(jobs[j].loops, h, jobs[j].mesh);
+    } catch (...) {
+      failed[j] = std::current_exception();
+    }
   }, 2);
+  for (const auto& f : failed)
+    if (f) std::rethrow_exception(f);
 
   for (size_t job_index = 0; job_index < jobs.size(); ++job_index) {
     FaceJob& job = jobs[job_index];

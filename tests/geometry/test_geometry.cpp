@@ -217,7 +217,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
                                      "builtin:plate_cyl_boss"};
   for (const auto& m : test::hexme_generic()) inputs.push_back(test::model_path("hexme/" + m));
   for (const auto& m : test::hexme_degenerate()) inputs.push_back(test::model_path("hexme/" + m));
-  int curved_faces = 0, curved_edges = 0;
+  int curved_faces = 0, curved_edges = 0, near_range = 0;
   for (const auto& input : inputs) {
     SCOPED_TRACE(input);
     const Solid s = load_solid(input);
@@ -242,6 +242,36 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
         EXPECT_TRUE(same(a, b)) << "face " << f << " at " << p.transpose() << ": " << (a ? a->distance : -1) << " vs "
                                 << (b ? b->distance : -1);
         EXPECT_EQ(fast.face_normal(FaceId(static_cast<int>(f)), p), reference.face_normal(FaceId(static_cast<int>(f)), p));
+      }
+      // Feet within 1e-9 of the widened parameter range (GeomAPI widens the face's (u, v) box by
+      // 1e-6 of its size and keeps feet up to PConfusion outside it, moving periodic
+      // parameters by a period when that brings them in): probes from k·1e-10 inside to
+      // k·1e-10 outside each side of the range in u and in v.
+      const auto chart = reference.face_chart(FaceId(static_cast<int>(f)));
+      if (!chart.wires.empty()) {
+        Eigen::Vector2d lo2(1e300, 1e300), hi2(-1e300, -1e300);
+        for (const auto& w : chart.wires)
+          for (const auto& q : w) lo2 = lo2.cwiseMin(q), hi2 = hi2.cwiseMax(q);
+        const Eigen::Vector2d lo_uv(lo2.x() / chart.su, lo2.y() / chart.sv), hi_uv(hi2.x() / chart.su, hi2.y() / chart.sv);
+        const Eigen::Vector2d widen = 1e-6 * (hi_uv - lo_uv), mid = 0.5 * (lo_uv + hi_uv);
+        for (int axis = 0; axis < 2; ++axis)
+          for (int side = 0; side < 2; ++side)
+            for (int k = -9; k <= 9; k += 2) {
+              Eigen::Vector2d uv = mid;
+              uv[axis] = side == 0 ? lo_uv[axis] - widen[axis] - k * 1e-10 : hi_uv[axis] + widen[axis] + k * 1e-10;
+              const Eigen::Vector2d q(uv.x() * chart.su, uv.y() * chart.sv);
+              const Vec3 x = reference.chart_point(FaceId(static_cast<int>(f)), chart, q);
+              const Vec3 n = reference.chart_normal(FaceId(static_cast<int>(f)), chart, q);
+              for (double depth : {1e-3, -1e-3}) {
+                const Vec3 p = x - depth * m.diagonal * n;
+                EXPECT_TRUE(same(fast.project_to_face(FaceId(static_cast<int>(f)), p),
+                                 reference.project_to_face(FaceId(static_cast<int>(f)), p)))
+                    << "face " << f << " near its parameter range at " << p.transpose();
+                EXPECT_EQ(fast.face_normal(FaceId(static_cast<int>(f)), p), reference.face_normal(FaceId(static_cast<int>(f)), p))
+                    << "face " << f << " near its parameter range at " << p.transpose();
+                ++near_range;
+              }
+            }
       }
       // Points just inside, next to the face's mesh nodes (many on its border): where the
       // medial stage asks.
@@ -279,6 +309,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
   }
   EXPECT_GT(curved_faces, 10);
   EXPECT_GT(curved_edges, 100);
+  EXPECT_GT(near_range, 1000);
 }
 
 TEST(Geometry, BadInputGivesOneClearLine) {
