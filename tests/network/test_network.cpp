@@ -511,3 +511,22 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
   // The flip prism's Type-1 line gets too few streamlines for its partition surfaces to close.
   EXPECT_GT(network_run("builtin:flip_prism").run.partition.open.length, 0);
 }
+
+// The closure must not hang on one sampling: with other seeds (other boundary samples, so a
+// different medial object to the last digits and beyond) the paper's plates, the bosses and
+// the bracket still give networks with no dangling end whose partition surfaces close and do
+// not cross.
+TEST(PartitionOpenBorder, ClosesForOtherSamplingSeeds) {
+  for (const char* model : {"builtin:plate_holes", "builtin:half_disc", "builtin:plate_boss", "builtin:disc_boss",
+                            "builtin:plate_cyl_boss", "builtin:block_hole", "builtin:l_bracket"})
+    for (unsigned seed : {2u, 3u}) {
+      app::NetworkOptions opt;
+      opt.fields.medial.check_stride = 50;
+      opt.fields.medial.medial.seed = seed;
+      const auto run = app::run_network(model, opt, {});
+      EXPECT_EQ(run.network.dangling, 0) << model << " seed " << seed;
+      EXPECT_EQ(run.partition.open.length, 0) << model << " seed " << seed << ": surface " << run.partition.open.worst_surface
+                                               << " ends " << run.partition.open.worst << " inside";
+      EXPECT_TRUE(run.partition.crossings.empty()) << model << " seed " << seed;
+    }
+}
