@@ -207,7 +207,7 @@ class FaceClassifier {
 /// An elementary surface, whose extrema OCCT's Extrema_ExtPElS computes in closed form.
 enum class Analytic { None, Cylinder, Cone, Sphere, Torus };
 
-/// A local foot on a surface: parameters and distance.
+/// A local extremum of the distance to a surface: its parameters, distance and squared distance.
 struct SurfaceExtremum {
   double u = 0, v = 0, distance = 0, squared = 0;
 };
@@ -252,7 +252,7 @@ struct EdgeQuery {
   gp_Circ circle;
   double tol_u = 0;                              ///< parameter tolerance (OCCT's resolution of 1e-7)
   double period = 0;                             ///< of a periodic curve, else 0
-  std::unique_ptr<Extrema_ExtPElC> elementary;
+  std::unique_ptr<Extrema_ExtPElC> elementary;   ///< lines and circles only
   std::unique_ptr<GeomAPI_ProjectPointOnCurve> projector;
 };
 
@@ -383,7 +383,7 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
     else q.type = GeomAbs_OtherCurve;
     q.tol_u = adaptor.Resolution(Precision::Confusion());
     if (adaptor.IsPeriodic()) q.period = adaptor.Period();
-    q.elementary = std::make_unique<Extrema_ExtPElC>();
+    if (q.type != GeomAbs_OtherCurve) q.elementary = std::make_unique<Extrema_ExtPElC>();
   }
   BRep_Builder builder;
   builder.MakeCompound(impl_->boundary);

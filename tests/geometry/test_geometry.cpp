@@ -217,7 +217,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
                                      "builtin:plate_cyl_boss"};
   for (const auto& m : test::hexme_generic()) inputs.push_back(test::model_path("hexme/" + m));
   for (const auto& m : test::hexme_degenerate()) inputs.push_back(test::model_path("hexme/" + m));
-  int curved_faces = 0, curved_edges = 0, near_range = 0;
+  int curved_faces = 0, edges_checked = 0, near_range = 0;
   for (const auto& input : inputs) {
     SCOPED_TRACE(input);
     const Solid s = load_solid(input);
@@ -292,7 +292,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
     }
     for (size_t e = 0; e < m.edges.size(); ++e) {
       if (m.edges[e].degenerate) continue;
-      ++curved_edges;
+      ++edges_checked;
       for (int k = 0; k < 50; ++k) {
         const Vec3 p = lo + Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(span);
         const auto a = fast.project_to_edge(EdgeId(static_cast<int>(e)), p);
@@ -308,7 +308,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
     }
   }
   EXPECT_GT(curved_faces, 10);
-  EXPECT_GT(curved_edges, 100);
+  EXPECT_GT(edges_checked, 100);
   EXPECT_GT(near_range, 1000);
 }
 
