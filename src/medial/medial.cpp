@@ -281,7 +281,7 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
       });
     }
     for (int p : sheet_points) first_tri[p] = -1;
-std::map<int, std::vector<int>> comps;
+    std::map<int, std::vector<int>> comps;
     for (size_t t = 0; t < tris.size(); ++t) comps[uf.find(static_cast<int>(t))].push_back(static_cast<int>(t));
     for (auto& [root, list] : comps) {
       if (static_cast<int>(list.size()) < params.min_surface_triangles) continue;
