@@ -61,11 +61,24 @@ Grid partition_surfaces_grid(const partition::Partition& part) {
   return g;
 }
 
+Grid open_border_grid(const partition::Partition& part) {
+  Grid g;
+  DataArray id{"surface_id", 1, {}, true}, line{"on_medial_line", 1, {}, true};
+  for (const auto& sg : part.open.segments) {
+    g.add_cell(VtkCell::Line, append_polyline(g, {sg.a, sg.b}));
+    id.values.push_back(sg.surface);
+    line.values.push_back(sg.line ? 1 : 0);
+  }
+  g.cell_data = {id, line};
+  return g;
+}
+
 void write_network_files(const std::filesystem::path& dir, const network::Singularities& sing,
                          const network::LineNetwork& net, const partition::Partition& part) {
   write_vtu(dir / "network.vtu", network_grid(sing, net));
   write_vtu(dir / "boundary_lines.vtu", boundary_lines_grid(part));
   write_vtu(dir / "partition_surfaces.vtu", partition_surfaces_grid(part));
+  write_vtu(dir / "open_border.vtu", open_border_grid(part));
 }
 
 }  // namespace mhx::io

@@ -20,8 +20,11 @@ Grid network_grid(const network::Singularities& sing, const network::LineNetwork
 Grid boundary_lines_grid(const partition::Partition& part);
 /// Partition surfaces as triangles; cell data surface_id (partition id), singularity.
 Grid partition_surfaces_grid(const partition::Partition& part);
+/// The partition surfaces' open border (strip borders that end inside the solid) as line
+/// segments; cell data surface_id, on_medial_line (1: a strip's medial-line side, 0: its end).
+Grid open_border_grid(const partition::Partition& part);
 
-/// Writes network.vtu, boundary_lines.vtu and partition_surfaces.vtu into `dir`.
+/// Writes network.vtu, boundary_lines.vtu, partition_surfaces.vtu and open_border.vtu into `dir`.
 void write_network_files(const std::filesystem::path& dir, const network::Singularities& sing,
                          const network::LineNetwork& net, const partition::Partition& part);
 

@@ -110,7 +110,7 @@ struct OpenSegment {
   int strip = -1;     ///< index into that surface's strips
   bool line = false;  ///< on the strip's medial line (else an end segment)
   double length = 0, distance = 0;
-  Vec3 middle = Vec3::Zero();
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero(), middle = Vec3::Zero();
 };
 
 /// Every border segment of every strip (medial-line pieces and the two end segments; the
@@ -182,6 +182,8 @@ std::vector<OpenSegment> open_segments(const std::vector<PartitionSurface>& surf
     OpenSegment o = sg.info;
     o.length = len;
     o.distance = d;
+    o.a = sg.a;
+    o.b = sg.b;
     o.middle = m;
     out.push_back(o);
   }
@@ -196,6 +198,7 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
   out.tolerance = tolerance;
   for (const auto& o : open_segments(surfaces, exact, tolerance, cell)) {
     out.length += o.length;
+    out.segments.push_back({o.a, o.b, o.surface, o.line});
     if (o.distance > out.worst) out.worst = o.distance, out.worst_at = o.middle, out.worst_surface = o.surface;
   }
   return out;

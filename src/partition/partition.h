@@ -64,6 +64,13 @@ struct Partition {
     Vec3 worst_at = Vec3::Zero();               ///< where
     int worst_surface = -1;                     ///< on which partition surface
     double tolerance = 0;
+    /// The open segments themselves (written to open_border.vtu).
+    struct Segment {
+      Vec3 a, b;
+      int surface = -1;    ///< partition surface id
+      bool line = false;   ///< on a strip's medial line (else a strip's end segment)
+    };
+    std::vector<Segment> segments;
   } open;
 };
 

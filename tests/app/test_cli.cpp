@@ -124,7 +124,8 @@ TEST(Cli, NetworkWritesFilesAndReportKeys) {
   const Result r = run("network builtin:short_prism:n=5 -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"medial_surfaces.vtu", "crosses.vtu", "singularity_lines.vtu", "network.vtu",
-                        "boundary_lines.vtu", "partition_surfaces.vtu", "partition_surfaces.brep", "report.json"})
+                        "boundary_lines.vtu", "partition_surfaces.vtu", "partition_surfaces.brep", "open_border.vtu",
+                        "report.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_EQ(rep["network"]["streamlines"].get<int>() >= 5, true);
