@@ -187,7 +187,8 @@ FieldsRun run_fields(MedialRun medial, const FieldsOptions& options, const Conte
                         {"type1", sg.type1},
                         {"type2", sg.type2},
                         {"unused_points", sg.unused_points.size()},
-                        {"merged_triangles", sg.merged_triangles}};
+                        {"merged_triangles", sg.merged_triangles},
+                        {"corner_points", sg.corner_points}};
   return run;
 }
 

@@ -34,6 +34,11 @@ Solid load_solid(const std::string& spec, const Context& ctx = {});
 /// std::runtime_error on failure.
 void write_brep(const Solid& solid, const std::filesystem::path& path);
 
+/// \brief The solid moved rigidly: rotated by `angle` (radians) about the axis `axis` through
+/// the origin, then translated by `shift`. The same shape to every later stage but for the last
+/// digits of its coordinates (tests of invariance and robustness).
+Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const Eigen::Vector3d& shift);
+
 struct BoundaryParams {
   /// Edges whose face normals differ by less than this are smooth (tangent-continuous), degrees.
   double smooth_angle_deg = 3.0;

@@ -1,6 +1,7 @@
 // Reading a solid from STEP / IGES / BREP files or from a built-in spec, with the checks that
 // turn bad input into one clear error line (missing, empty, garbage, no solid, several, zero volume).
 #include <BRepBuilderAPI_MakeSolid.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
@@ -22,6 +23,8 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
+#include <gp_Ax1.hxx>
+#include <gp_Trsf.hxx>
 #include <BRepCheck_Shell.hxx>
 
 #include <algorithm>
@@ -174,6 +177,20 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
     throw InputError(spec + (builtin ? ": OpenCASCADE could not build it (dimensions too small or inconsistent?): "
                                      : ": OpenCASCADE failed to read it: ") + why);
   }
+}
+
+Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const Eigen::Vector3d& shift) {
+  gp_Trsf rotation, translation;
+  rotation.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(axis.x(), axis.y(), axis.z())), angle);
+  translation.SetTranslation(gp_Vec(shift.x(), shift.y(), shift.z()));
+  // Copy the geometry, so that the result carries no location that the later stages would
+  // have to apply.
+  const TopoDS_Shape shape = BRepBuilderAPI_Transform(solid.impl().shape, translation * rotation, true).Shape();
+  auto impl = std::make_shared<SolidImpl>();
+  impl->shape = shape;
+  Solid out(impl);
+  out.name = solid.name;
+  return out;
 }
 
 void write_brep(const Solid& solid, const std::filesystem::path& path) {

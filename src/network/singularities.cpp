@@ -132,6 +132,13 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
       return Vec3((mo.points[s.points[tri[0]]].position + mo.points[s.points[tri[1]]].position +
                    mo.points[s.points[tri[2]]].position) / 3);
     };
+    std::vector<Vec3> junctions;  // the medial vertices the surface meets
+    for (const auto& v : mo.vertices) {
+      bool meets = false;
+      for (MedialEdgeId e : v.edges)
+        for (MedialSurfaceId sj : mo.edges[e.index()].surfaces) meets = meets || sj == sid;
+      if (meets) junctions.push_back(mo.points[v.point].position);
+    }
     std::vector<int> singular;
     for (size_t t = 0; t < s.triangles.size(); ++t) {
       if (f.index[t] == 0) continue;
@@ -163,6 +170,24 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
       for (int t : members) index += f.index[t], mean += centroid(t) / static_cast<double>(members.size());
       if (members.size() > 1) out.merged_triangles += static_cast<int>(members.size());
       if (index == 0) continue;
+      // A region with a triangle cornered at a medial vertex of the surface (within 1 % of the
+      // spacing) is the surface's corner, not a singular point inside it. At a junction (four
+      // or more touches) the frame is that of a cross-section that is singular or nearly so:
+      // three faces at 120° around a long prism's axis leave its rotation about the axis free,
+      // and a Type-1 line ends at such a point. Whether the crosses of the triangles there wind
+      // about the corner then follows the last digits of the touching vectors (and re-meshed
+      // sheets often have slivers there). It is the corner's turning, or the end of the Type-1
+      // line, which has its own streamlines and reaches the boundary along a touching vector
+      // (paper §6).
+      bool corner = false;
+      for (int u : members)
+        for (int v : s.triangles[u])
+          for (const Vec3& j : junctions)
+            corner = corner || (mo.points[s.points[v]].position - j).norm() < 0.01 * mo.spacing;
+      if (corner) {
+        ++out.corner_points;
+        continue;
+      }
       int t = members.front();
       double extent = 0;
       for (int u : members) {
@@ -205,6 +230,7 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
     // Runs of constant index; a nonzero run is a line carried by the edge.
     int k = 0;
     int prev_run_end = -1, prev_q = 0;
+    bool prev_carried = false;
     while (k < n) {
       if (!usable[k]) {
         ++k;
@@ -217,16 +243,23 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
         run_length += (mo.points[e.polyline[m + 1]].position - mo.points[e.polyline[m]].position).norm();
       // A carried line spans a few samples at least; a run of two points next to a junction
       // is the cross-section's noise there.
-      if (j > k + 1 && run_length >= 1.5 * mo.spacing && q[k] != 0) {
+      const bool carried = j > k + 1 && run_length >= 1.5 * mo.spacing && q[k] != 0;
+      if (carried) {
         SingularityLine line;
         line.type = SingularityType::Type1;
         line.index = q[k];
         line.edge = MedialEdgeId(static_cast<int>(ei));
-        for (int m = k; m <= j; ++m) line.polyline.push_back(mo.points[e.polyline[m]].position);
+        // A run that stops a point or two short of a medial vertex (whose own cross-section
+        // has more touches) goes on to it: the line ends there, and so do the partition strips
+        // of the line and of the streamlines seeded at that end, on one shared segment.
+        const int first = k <= 2 && e.ends[0].valid() ? 0 : k, last = j >= n - 3 && e.ends[1].valid() ? n - 1 : j;
+        for (int m = first; m <= last; ++m) line.polyline.push_back(mo.points[e.polyline[m]].position);
         out.lines.push_back(std::move(line));
       }
       // A change of index between runs: a line enters the surface whose gap flipped.
-      if (prev_run_end >= 0 && j > k && prev_q != q[k]) {
+      // Only from a carried line: the end of a short run (noise next to a junction) is not one.
+      const bool from_carried = std::abs(prev_q) >= std::abs(q[k]) ? prev_carried : carried;
+      if (prev_run_end >= 0 && j > k && prev_q != q[k] && from_carried) {
         const auto& pa = mo.points[e.polyline[prev_run_end]];
         const auto& pb = mo.points[e.polyline[k]];
         for (const Gap& gb : gaps[k]) {
@@ -251,18 +284,23 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
               if (dir.norm() == 0) continue;
               SingularityLine line;
               line.type = SingularityType::Type1;
-              line.index = prev_q - q[k];
+              // It carries on the index that the edge loses here: that of the run with the
+              // larger one (the same whichever way the edge's polyline runs).
+              line.index = std::abs(prev_q) >= std::abs(q[k]) ? prev_q - q[k] : q[k] - prev_q;
               line.edge = MedialEdgeId(static_cast<int>(ei));
               line.surface = sid;
               line.polyline = trace_cross_field(build_surface_mesh(mo, sid), field.surfaces[sid.index()], start,
                                                 dir.normalized(),
                                                 params.trace_step * mo.spacing, params.max_trace_length * model.diagonal);
-              if (line.polyline.size() >= 2) out.lines.push_back(std::move(line));
+              // It starts where the carried line stops (the end of the run with the larger
+              // index), so that their partition strips share their end segments there.
+              line.polyline.insert(line.polyline.begin(), std::abs(prev_q) >= std::abs(q[k]) ? pa.position : pb.position);
+              if (line.polyline.size() >= 3) out.lines.push_back(std::move(line));
             }
           }
         }
       }
-      if (j > k) prev_run_end = j, prev_q = q[k];
+      if (j > k) prev_run_end = j, prev_q = q[k], prev_carried = carried;
       k = j + 1;
     }
   }

@@ -48,6 +48,9 @@ struct Singularities {
   /// Singular triangles in regions of several (closer than the spacing), each region made one
   /// singularity of its net index, or none if it cancels.
   int merged_triangles = 0;
+  /// Singular regions dropped as a surface's corner: one of their triangles has a corner at a
+  /// medial vertex of the surface, where the frame is that of a (nearly) singular cross-section.
+  int corner_points = 0;
 };
 
 /// \brief How the frames of one medial point turn about a line of direction `tangent` (paper

@@ -115,6 +115,8 @@ class Tracer {
         seed_type2(static_cast<int>(l));
       else if (!line.surface.valid() && line.edge.valid())
         seed_carried_type1(static_cast<int>(l));
+      else if (line.surface.valid())
+        project_entering_type1(static_cast<int>(l));
     }
     const int cap = 200 * static_cast<int>(std::max<size_t>(1, net_.streamlines.size())) + 1000;
     while (!queue_.empty()) {
@@ -306,6 +308,14 @@ class Tracer {
       }
       queue_.push_back({id, start.end, start.direction});
     }
+  }
+
+  /// Type-1 entering a surface: it is projected onto both of the surface's generators (paper
+  /// §6: the boundary entities of the medial surface it lies on), one partition surface each.
+  /// Where the carried line it comes from stops, those strips go on from that line's own.
+  void project_entering_type1(int l) {
+    for (int g : mo_.surfaces[sing_.lines[l].surface.index()].generators)
+      if (g >= 0) net_.line_partitions[l].emplace_back(g, net_.partitions++);
   }
 
   /// Type-1 carried by a medial edge: at each end that is a medial vertex, one streamline per
@@ -769,7 +779,18 @@ class Tracer {
       if (t && t->norm() > 0 && t->normalized().cross(dir).norm() > 0.1) {
         np = t->normalized().cross(dir).normalized();
         const Vec3 c = np.cross(n2);
-        if (c.norm() > 0.2) d2 = c.dot(inward) >= 0 ? c : Vec3(-c);
+        if (c.norm() > 0.2) {
+          // Of ±c, the one that leads into s2 from its border: towards the bulk of s2's mesh
+          // within a few edges of the foot. The foot's triangle alone does not tell: at a
+          // corner, or on a sliver along the border, its centroid lies almost along the border,
+          // and the sign would follow the last digits of the mesh.
+          double side = 0;
+          const double reach = 3 * m2.mean_edge;
+          for (const Vec3& q : m2.positions)
+            if ((q - p2.x).squaredNorm() < reach * reach) side += (q - p2.x).dot(c);
+          const bool forward = side != 0 ? side > 0 : c.dot(inward) >= 0;
+          d2 = forward ? c : Vec3(-c);
+        }
       }
       if (d2.norm() == 0) continue;
       d2.normalize();

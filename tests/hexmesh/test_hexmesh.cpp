@@ -217,18 +217,21 @@ TEST(HexMeshAxisOGrid, CylinderIsTheFiveBlockOGrid) {
   expect_block_volumes(run, {side * side * h, ring, ring, ring, ring}, 0.02);
 }
 
-// HexMe s07o (a cube with a quarter-round notch along part of an edge): the medial route's
-// partition surfaces do not close its cells yet (some end inside the solid), so the split is
-// skipped; the cube is a 2.5D part, and the sweep route meshes it, keeping why the first route
-// failed in the report.
+// HexMe s07o (a cube with a quarter-round notch along part of an edge): a 2.5D part whose
+// sections need no singular point. The singular triangles of its cross fields are all in
+// surface corners at medial vertices (dropped as such), so the medial route has no partition
+// surface and cuts at the concave edges only; one of the blocks it gets is swept from a cut face
+// it shares with another, which the structured mesher does not take. The sweep route meshes
+// the cube, and the report keeps why the first route failed.
 TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
   const auto& run = pipeline_run(test::model_path("hexme/s07o_notch.step"));
   ASSERT_TRUE(run.failure.empty()) << run.failure;
   const auto& r = run.network.fields.medial.report;
   EXPECT_EQ(r.at("route"), "medial, then sweep");
-  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("decompose: partition surface ", 0), 0u);
-  EXPECT_NE(r.at("sweep").at("because").get<std::string>().find("ends inside the solid"), std::string::npos);
-  EXPECT_GT(r.at("partition").at("open_border").at("length").get<double>(), 0);
+  EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("hexmesh: ", 0), 0u) << r.at("sweep").at("because");
+  EXPECT_EQ(r.at("singularities").at("type2"), 0);
+  EXPECT_GT(r.at("singularities").at("corner_points").get<int>(), 0);
+  EXPECT_EQ(r.at("partition").at("surfaces"), 0);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Swept), 3);
   EXPECT_EQ(r.at("blocks").at("swept"), 3);
 }

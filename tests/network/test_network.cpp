@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "network/lookup.h"
 #include "network/surface_mesh.h"
@@ -245,9 +246,12 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
 // on the boundary 25 units from their boundary line's end), so the parametrised tests above
 // would fail on them. This keeps those counts from growing while they are worked on (they
 // were 13 and 2 with the harmonic cross fields, 15 and 4 since the diffusion steps; s10o 16
-// since pieces go on past its concave edge's feet into the sheets of the faces it bounds).
+// since pieces go on past its concave edge's feet into the sheets of the faces it bounds; 14
+// and 6 since a continuation takes the side of the seam where its sheet's mesh lies: on i10o
+// two continuations now run elsewhere and end near a convex edge, their last point one radius
+// from it).
 TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
-  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 16}, {"i10o_simp.step", 4}};
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 14}, {"i10o_simp.step", 6}};
   for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
     const auto& net = c.run.network;
@@ -508,8 +512,29 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
   const auto& s05o = network_run(test::model_path("hexme/s05o_cube_sphere.step")).run.partition;
   EXPECT_GT(s05o.closing_strips, 0);
   EXPECT_EQ(s05o.open.length, 0);
-  // The flip prism's Type-1 line gets too few streamlines for its partition surfaces to close.
-  EXPECT_GT(network_run("builtin:flip_prism").run.partition.open.length, 0);
+  // The flip prism: its positive Type-1 line runs up the axis, then enters the sheet of the
+  // corner whose angle opens past 45° and runs to that corner edge. The line's strips towards
+  // the three side faces stop where it leaves the axis; the entering line's strips towards the
+  // two faces of its sheet start on the same segments, so only the plane towards the third
+  // face stays open there: one end segment, one ball radius long (open_border.vtu).
+  const auto& flip_run = network_run("builtin:flip_prism");
+  const auto& flip = flip_run.run.partition;
+  const network::SingularityLine* carried = nullptr;
+  for (const auto& l : flip_run.run.fields.singularities.lines)
+    if (l.type == network::SingularityType::Type1 && !l.surface.valid()) carried = &l;
+  ASSERT_NE(carried, nullptr);
+  const double r_end = flip_run.exact->distance_to_boundary(carried->polyline.back());
+  ASSERT_FALSE(flip.open.segments.empty());
+  double total = 0;
+  for (const auto& sg : flip.open.segments) {
+    total += (sg.b - sg.a).norm();
+    EXPECT_EQ(sg.surface, flip.open.segments.front().surface);
+    EXPECT_FALSE(sg.line);
+    EXPECT_LT(std::min((sg.a - carried->polyline.back()).norm(), (sg.b - carried->polyline.back()).norm()), 1e-9);
+  }
+  EXPECT_NEAR(total, flip.open.length, 1e-12 * flip.open.length);  // the segments add up to it
+  EXPECT_NEAR(total, r_end, 0.02 * r_end);
+  for (const auto& in : inputs) EXPECT_TRUE(network_run(in).run.partition.open.segments.empty()) << in;
 }
 
 // The closure must not hang on one sampling: with other seeds (other boundary samples, so a
@@ -529,4 +554,52 @@ TEST(PartitionOpenBorder, ClosesForOtherSamplingSeeds) {
                                                << " ends " << run.partition.open.worst << " inside";
       EXPECT_TRUE(run.partition.crossings.empty()) << model << " seed " << seed;
     }
+}
+
+// The network must not hang on the last digits of the input. Moved rigidly by a tiny rotation
+// and shift (every coordinate of the medial object changes in its last digits, and ties in the
+// Delaunay step break another way), each model keeps its singularities (type and index), the
+// streamlines of each, no dangling end, and its open border and crossings where they were 0.
+// The long prisms' and the round boss's junction frames are singular or nearly so: before the
+// corner points were dropped, such motions gave them spurious Type-2 points there. On the plate
+// with a round boss, the 1e-5 turn put a seam crossing's foot on a sliver, whose centroid sent
+// the continuation the wrong way along the seam (2 units of open border) before the side was
+// taken from the sheet's mesh around the foot.
+TEST(NetworkRobustness, TinyRigidMotionsKeepTheNetwork) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "medialhex_test_moved";
+  fs::create_directories(dir);
+  struct Motion {
+    Eigen::Vector3d axis;
+    double angle;
+    Eigen::Vector3d shift;
+  };
+  const std::vector<Motion> motions = {
+      {{1, 2, 3}, 1e-9, {1e-9, -2e-9, 3e-9}}, {{-3, 1, 2}, 3e-8, {0, 0, 0}}, {{2, -1, 1}, 1e-5, {0.1, 0, 0}}};
+  auto signature = [](const network::Singularities& s, const network::LineNetwork& net) {
+    std::multiset<std::array<int, 3>> out;
+    for (size_t l = 0; l < s.lines.size(); ++l)
+      out.insert({static_cast<int>(s.lines[l].type), s.lines[l].index, static_cast<int>(net.roots[l].size())});
+    return out;
+  };
+  int k = 0;
+  for (const char* model : {"builtin:long_prism", "builtin:long_prism:n=5", "builtin:disc_boss", "builtin:half_disc",
+                            "builtin:flip_prism", "builtin:plate_cyl_boss"}) {
+    const auto& base = network_run(model).run;
+    for (const Motion& m : motions) {
+      const fs::path path = dir / ("moved" + std::to_string(k++) + ".brep");
+      geometry::write_brep(geometry::moved(geometry::load_solid(model), m.axis.normalized(), m.angle, m.shift), path);
+      app::NetworkOptions opt;
+      opt.fields.medial.check_stride = 50;
+      const auto run = app::run_network(path.string(), opt, {});
+      std::ostringstream what;
+      what << model << " turned by " << m.angle;
+      EXPECT_EQ(signature(run.fields.singularities, run.network), signature(base.fields.singularities, base.network))
+          << what.str();
+      EXPECT_EQ(run.network.dangling, 0) << what.str();
+      if (base.partition.open.length == 0) EXPECT_EQ(run.partition.open.length, 0) << what.str();
+      if (base.partition.crossings.empty()) EXPECT_TRUE(run.partition.crossings.empty()) << what.str();
+    }
+  }
+  fs::remove_all(dir);
 }
