@@ -365,6 +365,38 @@ std::optional<hexmesh::BlockMesh> mesh_as_one_block(const MedialRun& medial, con
   return mesh;
 }
 
+/// The medial route left the solid as one block (no partition surface, no cut): that is the
+/// uncut solid, which the fallback routes compare with the sweep route. So does this: a sweep
+/// that meshes better (see `better`) replaces it, and the report says so.
+void prefer_a_better_sweep(PipelineRun& run, const RunOptions& options, const Context& ctx) {
+  const auto& medial = run.network.fields.medial;
+  nlohmann::json& r = run.report();
+  Stopwatch t_sweep;
+  std::string why_not;
+  std::optional<hexmesh::SweptSolid> swept;
+  try {
+    swept = hexmesh::sweep_mesh(medial.solid, medial.boundary, options.mesh, why_not, ctx);
+  } catch (const StageError& failed) {
+    why_not = failed.what();
+  }
+  r["time"]["sweep_s"] = t_sweep.seconds();
+  const hexmesh::MeshQuality own = quality_of(medial, *run.mesh);
+  if (!swept || !better(quality_of(medial, swept->mesh), own)) {
+    r["sweep"] = {{"why_not", swept ? "the medial route's single block meshes better" : why_not}};
+    return;
+  }
+  ctx.info("the medial route left one block; the sweep route meshes it better");
+  r["route"] = "medial, then sweep";
+  r["sweep"] = {{"because", "the medial route's single block meshes worse (min scaled Jacobian " +
+                                std::to_string(own.min_scaled_jacobian) + ")"},
+                {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},
+                {"levels", swept->levels},
+                {"cells", swept->cells}};
+  run.blocks = std::move(swept->blocks);
+  run.mesh = std::move(swept->mesh);
+  r["blocks"] = blocks_report(run.blocks);
+}
+
 /// After the route's decomposition or meshing failed with `e`: the better of the solid as one
 /// block and the sweep route (a 2.5D part, or one sweep), else the corner split (a convex
 /// polyhedron with three faces at every corner). True when one of them meshed the solid into
@@ -491,6 +523,8 @@ PipelineRun run_pipeline(const std::string& input, const RunOptions& options, co
                                           " such pairs), so the regions they cut are not blocks; not split");
       }
       split_and_mesh(medial, cuts, options, ctx, run.blocks, run.mesh, r);
+      if (run.medial_route && options.sweep_fallback && run.blocks.blocks.size() == 1 && run.mesh)
+        prefer_a_better_sweep(run, options, ctx);
     } catch (const StageError& e) {
       if ((e.stage != "decompose" && e.stage != "hexmesh") || !mesh_by_fallback(run, e, options, ctx)) throw;
     }

@@ -236,6 +236,25 @@ TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
   EXPECT_EQ(r.at("blocks").at("swept"), 3);
 }
 
+// HexMe s09o (a block with an arch): its sections need no singular point, so the medial route
+// leaves it one swept block, uncut. As for an uncut solid on the fallback routes, the sweep
+// route is tried too and kept when it meshes better (its quads are unstructured, but the
+// single block's layers follow the arch with worse angles). On the box the single block wins.
+TEST(HexMeshSweepRoute, OneMedialBlockGivesWayToABetterSweep) {
+  const auto& run = pipeline_run(test::model_path("hexme/s09o_bridge.step"));
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  const auto& r = run.network.fields.medial.report;
+  EXPECT_EQ(r.at("partition").at("surfaces"), 0);
+  EXPECT_EQ(r.at("route"), "medial, then sweep");
+  EXPECT_NE(r.at("sweep").at("because").get<std::string>().find("single block meshes worse"), std::string::npos);
+  EXPECT_GT(run.quality.min_scaled_jacobian, 0.7);
+  const auto& box = pipeline_run("builtin:box");
+  ASSERT_TRUE(box.failure.empty()) << box.failure;
+  EXPECT_EQ(box.network.fields.medial.report.at("route"), "medial");
+  EXPECT_EQ(box.network.fields.medial.report.at("sweep").at("why_not"), "the medial route's single block meshes better");
+  EXPECT_GT(box.quality.min_scaled_jacobian, 0.999);
+}
+
 // The flip prism: its Type-1 line's partition surfaces end inside the solid, so the medial
 // route does not split. Uncut, it is one swept block between its end triangles (a twisted
 // one), which the structured mesher meshes better than the sweep route does.
