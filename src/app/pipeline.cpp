@@ -365,6 +365,19 @@ std::optional<hexmesh::BlockMesh> mesh_as_one_block(const MedialRun& medial, con
   return mesh;
 }
 
+/// Makes the sweep route's blocks and mesh the run's, with `route` and why in the report.
+void take_sweep(PipelineRun& run, hexmesh::SweptSolid& swept, const std::string& route, const std::string& because) {
+  nlohmann::json& r = run.report();
+  r["route"] = route;
+  r["sweep"] = {{"because", because},
+                {"axis", {swept.axis.x(), swept.axis.y(), swept.axis.z()}},
+                {"levels", swept.levels},
+                {"cells", swept.cells}};
+  run.blocks = std::move(swept.blocks);
+  run.mesh = std::move(swept.mesh);
+  r["blocks"] = blocks_report(run.blocks);
+}
+
 /// The medial route left the solid as one block (no partition surface, no cut): that is the
 /// uncut solid, which the fallback routes compare with the sweep route. So does this: a sweep
 /// that meshes better (see `better`) replaces it, and the report says so.
@@ -386,15 +399,9 @@ void prefer_a_better_sweep(PipelineRun& run, const RunOptions& options, const Co
     return;
   }
   ctx.info("the medial route left one block; the sweep route meshes it better");
-  r["route"] = "medial, then sweep";
-  r["sweep"] = {{"because", "the medial route's single block meshes worse (min scaled Jacobian " +
-                                std::to_string(own.min_scaled_jacobian) + ")"},
-                {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},
-                {"levels", swept->levels},
-                {"cells", swept->cells}};
-  run.blocks = std::move(swept->blocks);
-  run.mesh = std::move(swept->mesh);
-  r["blocks"] = blocks_report(run.blocks);
+  take_sweep(run, *swept, "medial, then sweep",
+             "the medial route's single block meshes worse (min scaled Jacobian " +
+                 std::to_string(own.min_scaled_jacobian) + ")");
 }
 
 /// After the route's decomposition or meshing failed with `e`: the better of the solid as one
@@ -437,14 +444,7 @@ bool mesh_by_fallback(PipelineRun& run, const StageError& e, const RunOptions& o
   }
   if (swept) {
     ctx.info(std::string("the decomposition failed (") + e.what() + "); swept instead");
-    r["route"] = route + ", then sweep";
-    r["sweep"] = {{"because", e.what()},
-                  {"axis", {swept->axis.x(), swept->axis.y(), swept->axis.z()}},
-                  {"levels", swept->levels},
-                  {"cells", swept->cells}};
-    run.blocks = std::move(swept->blocks);
-    run.mesh = std::move(swept->mesh);
-    r["blocks"] = blocks_report(run.blocks);
+    take_sweep(run, *swept, route + ", then sweep", e.what());
     return true;
   }
   r["sweep"] = {{"why_not", why_not}};
