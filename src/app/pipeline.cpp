@@ -393,9 +393,13 @@ void prefer_a_better_sweep(PipelineRun& run, const RunOptions& options, const Co
     why_not = failed.what();
   }
   r["time"]["sweep_s"] = t_sweep.seconds();
+  if (!swept) {
+    r["sweep"] = {{"why_not", why_not}};
+    return;
+  }
   const hexmesh::MeshQuality own = quality_of(medial, *run.mesh);
-  if (!swept || !better(quality_of(medial, swept->mesh), own)) {
-    r["sweep"] = {{"why_not", swept ? "the medial route's single block meshes better" : why_not}};
+  if (!better(quality_of(medial, swept->mesh), own)) {
+    r["sweep"] = {{"why_not", "the medial route's single block meshes better"}};
     return;
   }
   ctx.info("the medial route left one block; the sweep route meshes it better");

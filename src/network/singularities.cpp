@@ -118,6 +118,14 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
                                  const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
                                  const SingularityParams& params) {
   Singularities out;
+  // The medial vertices each surface meets (through the medial edges bounding it).
+  std::vector<std::vector<Vec3>> junctions_of(mo.surfaces.size());
+  for (const auto& v : mo.vertices) {
+    std::set<int> met;
+    for (MedialEdgeId e : v.edges)
+      for (MedialSurfaceId sj : mo.edges[e.index()].surfaces) met.insert(sj.value);
+    for (int sj : met) junctions_of[sj].push_back(mo.points[v.point].position);
+  }
   // Type-2: singular triangles of surfaces between two faces, extruded to both faces.
   for (size_t si = 0; si < mo.surfaces.size(); ++si) {
     const auto& s = mo.surfaces[si];
@@ -132,13 +140,7 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
       return Vec3((mo.points[s.points[tri[0]]].position + mo.points[s.points[tri[1]]].position +
                    mo.points[s.points[tri[2]]].position) / 3);
     };
-    std::vector<Vec3> junctions;  // the medial vertices the surface meets
-    for (const auto& v : mo.vertices) {
-      bool meets = false;
-      for (MedialEdgeId e : v.edges)
-        for (MedialSurfaceId sj : mo.edges[e.index()].surfaces) meets = meets || sj == sid;
-      if (meets) junctions.push_back(mo.points[v.point].position);
-    }
+    const std::vector<Vec3>& junctions = junctions_of[si];
     std::vector<int> singular;
     for (size_t t = 0; t < s.triangles.size(); ++t) {
       if (f.index[t] == 0) continue;
