@@ -72,6 +72,37 @@ std::vector<Vec3> trace_cross_field(const SurfaceMesh& m, const crossfield::Surf
   return line;
 }
 
+
+/// Two carried Type-1 lines ending on either side of a sheet may be one line crossing it: each
+/// end then enters the sheet and traces the same path to the other. Where an entering line
+/// ends within `tol` of where another on its surface starts (a carried line's end), it ends
+/// exactly there; the other, if it ends back where the first starts, is the same line traced
+/// the other way and is dropped (else its strips would lie over the first's).
+void join_retraced_entering_lines(Singularities& out, double tol) {
+  auto entering = [&](const SingularityLine& l) {
+    return l.type == SingularityType::Type1 && l.surface.valid() && l.polyline.size() >= 2;
+  };
+  std::vector<char> dropped(out.lines.size(), 0);
+  for (size_t a = 0; a < out.lines.size(); ++a) {
+    if (dropped[a] || !entering(out.lines[a])) continue;
+    for (size_t b = 0; b < out.lines.size(); ++b) {
+      auto& la = out.lines[a];
+      const auto& lb = out.lines[b];
+      if (b == a || dropped[b] || !entering(lb) || lb.surface != la.surface) continue;
+      if ((la.polyline.back() - lb.polyline.front()).norm() > tol) continue;
+      la.polyline.back() = lb.polyline.front();
+      if ((lb.polyline.back() - la.polyline.front()).norm() <= tol) dropped[b] = 1;
+      break;
+    }
+  }
+  size_t kept = 0;
+  for (size_t l = 0; l < out.lines.size(); ++l) {
+    if (dropped[l]) continue;
+    if (kept != l) out.lines[kept] = std::move(out.lines[l]);
+    ++kept;
+  }
+  out.lines.resize(kept);
+}
 }  // namespace
 
 int frame_turning_index(const medial::MedialPoint& p, const std::vector<std::vector<Vec3>>& directions,
@@ -306,6 +337,7 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
       k = j + 1;
     }
   }
+  join_retraced_entering_lines(out, 2 * mo.spacing);
   for (const auto& l : out.lines) {
     out.positive += l.index < 0;
     out.negative += l.index > 0;

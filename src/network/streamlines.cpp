@@ -96,12 +96,16 @@ class Tracer {
   Tracer(const medial::MedialObject& mo, const crossfield::CrossField& field, const Singularities& sing,
          const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact, const NetworkParams& params)
       : mo_(mo), field_(field), sing_(sing), model_(model), exact_(exact), params_(params),
-        grid_(std::max(mo.spacing, model.diagonal / 64)), meshes_(mo.surfaces.size()),
+        grid_(std::max(mo.spacing, model.diagonal / 64)), line_grid_(std::max(mo.spacing, model.diagonal / 64)),
+        meshes_(mo.surfaces.size()),
         gen_of_(generator_of_entity(mo)) {
     for (size_t l = 0; l < sing.lines.size(); ++l) {
       const auto& line = sing.lines[l];
       if (line.type == SingularityType::Type2 && line.surface.valid() && line.triangle >= 0)
         singular_triangle_[{line.surface.value, line.triangle}] = static_cast<int>(l);
+      if (line.type == SingularityType::Type1 && line.surface.valid())
+        for (size_t k = 0; k < line.polyline.size(); ++k)
+          line_grid_.add(line.surface, line.polyline[k], static_cast<int>(l), 0, k);
     }
   }
 
@@ -130,6 +134,14 @@ class Tracer {
       trace(s);
     }
     smooth();
+    for (const auto& [piece, other] : retraced_) {
+      auto& a = net_.streamlines[piece];
+      auto& b = net_.streamlines[other];
+      b.polyline.back() = a.polyline.front();
+      b.radius.back() = a.radius.front();
+      a.polyline.assign(b.polyline.rbegin(), b.polyline.rend());
+      a.radius.assign(b.radius.rbegin(), b.radius.rend());
+    }
     for (const auto& p : net_.streamlines) net_.dangling += p.end == LineEnd::Open;
     return std::move(net_);
   }
@@ -313,9 +325,32 @@ class Tracer {
   /// Type-1 entering a surface: it is projected onto both of the surface's generators (paper
   /// §6: the boundary entities of the medial surface it lies on), one partition surface each.
   /// Where the carried line it comes from stops, those strips go on from that line's own.
+  /// A line that ends on a medial edge of its surface (not on the boundary, and not where it
+  /// meets another carried line) goes on across it as the streamlines do: from its end, one
+  /// piece per partition surface (on its generator) continues into the surfaces there that
+  /// share that generator, so that its strips do not stop inside the solid.
   void project_entering_type1(int l) {
-    for (int g : mo_.surfaces[sing_.lines[l].surface.index()].generators)
+    const auto& line = sing_.lines[l];
+    for (int g : mo_.surfaces[line.surface.index()].generators)
       if (g >= 0) net_.line_partitions[l].emplace_back(g, net_.partitions++);
+    if (line.polyline.size() < 2 || !has_field(line.surface)) return;
+    const Vec3 end = line.polyline.back();
+    const double tol = 1e-6 * mo_.spacing;
+    for (const auto& o : sing_.lines)
+      if (o.type == SingularityType::Type1 && !o.surface.valid() && !o.polyline.empty() &&
+          ((o.polyline.front() - end).norm() <= tol || (o.polyline.back() - end).norm() <= tol))
+        return;
+    const SurfaceMesh& m = mesh(line.surface);
+    const SurfacePoint p = closest_point(m, end);
+    if (p.triangle < 0 || radius_at(m, p) < params_.boundary_radius * mo_.spacing) return;
+    const Vec3 dir = (end - line.polyline[line.polyline.size() - 2]).normalized();
+    for (const auto& [g, partition] : net_.line_partitions[l]) {
+      const int id = new_piece(l, -1, line.surface);
+      net_.streamlines[id].partition = partition;
+      net_.streamlines[id].associated = {g};
+      push_point_raw(id, end, radius_at(m, p));
+      finish_on_border(id, p, dir);
+    }
   }
 
   /// Type-1 carried by a medial edge: at each end that is a medial vertex, one streamline per
@@ -354,7 +389,10 @@ class Tracer {
         const double d = (mo_.points[mo_.vertices[v.index()].point].position - end).norm();
         if (d < vd) vd = d, vid = v;
       }
-      if (!vid.valid() || vd > std::max(0.25 * e.length, 4 * mo_.spacing)) continue;  // ends on the boundary
+      if (!vid.valid() || vd > 4 * mo_.spacing) {  // ends on the boundary, or enters a surface
+        seed_transition(l, parts, end, inner);
+        continue;
+      }
       const Vec3 vpos = mo_.points[mo_.vertices[vid.index()].point].position;
       const Vec3 tau = (end - inner).normalized();
       ++net_.seeded_ends[l];
@@ -410,6 +448,66 @@ class Tracer {
         net_.roots[l].push_back(id);
         chosen.piece = id;
         queue_.push_back(chosen);
+      }
+    }
+  }
+
+  /// Where a carried line leaves its medial edge and enters one of the edge's surfaces (a
+  /// Type-1 line on that surface starts at `end`, or ends there when it crosses the surface
+  /// from another carried line: join_retraced_entering_lines), its partition surfaces towards that
+  /// surface's two generators go on along the entering line's strips; each other one (towards
+  /// generator g) stops at the segment from `end` to its foot on g. That segment is closed by a
+  /// streamline from `end` on each other surface of the edge holding g, across the surface
+  /// (towards the corner between its two generators), projected onto g: the cut where the
+  /// blocks around the edge change their layout.
+  void seed_transition(int l, const std::vector<std::pair<int, int>>& parts, const Vec3& end, const Vec3& inner) {
+    const auto& e = mo_.edges[sing_.lines[l].edge.index()];
+    const double tol = 1e-6 * mo_.spacing;
+    const SingularityLine* entering = nullptr;
+    for (const auto& o : sing_.lines)
+      if (o.type == SingularityType::Type1 && o.surface.valid() && !o.polyline.empty() &&
+          ((o.polyline.front() - end).norm() <= tol || (o.polyline.back() - end).norm() <= tol))
+        entering = &o;
+    if (!entering) return;
+    const auto into = generators(entering->surface);
+    const Vec3 tau = (end - inner).normalized();
+    double r_end = 0;
+    for (int pi : e.polyline)
+      if ((mo_.points[pi].position - end).norm() <= tol) r_end = mo_.points[pi].radius;
+    for (const auto& [g, partition] : parts) {
+      if (g == into[0] || g == into[1]) continue;
+      const auto tg = touch_to(g, end);
+      if (!tg || tg->norm() == 0) continue;
+      const Vec3 n = tau.cross(tg->normalized());
+      if (n.norm() < 1e-6) continue;
+      for (MedialSurfaceId s : e.surfaces) {
+        const auto gs = generators(s);
+        if (s == entering->surface || (gs[0] != g && gs[1] != g) || !has_field(s)) continue;
+        const auto tx = touch_to(gs[0] == g ? gs[1] : gs[0], end);
+        if (!tx || tx->norm() == 0) continue;
+        const Vec3 bis = tg->normalized() + tx->normalized();
+        Vec3 d = bis - bis.dot(tau) * tau;
+        if (d.norm() < 1e-6) continue;
+        d.normalize();
+        const SurfaceMesh& m = mesh(s);
+        SurfacePoint q;
+        Walk probe;
+        for (double k : {0.5, 1.0, 2.0, 3.0}) {
+          q = closest_point(m, end + k * m.mean_edge * d);
+          probe = walk(m, q, d, 2 * m.mean_edge);
+          if (!probe.border) break;
+        }
+        if (q.triangle < 0 || (probe.border && probe.length < m.mean_edge)) continue;
+        const int id = new_piece(l, -1, s);
+        auto& piece = net_.streamlines[id];
+        piece.partition = partition;
+        piece.associated = {g};
+        add_smooth_generators(s, q.x, d, n.normalized(), piece.associated);
+        piece.polyline.push_back(end);
+        piece.radius.push_back(r_end);
+        triangles_[id].push_back(-1);
+        push_point(id, q);
+        queue_.push_back({id, q, d});
       }
     }
   }
@@ -471,7 +569,8 @@ class Tracer {
 
   /// Where a trace went through another streamline: that line's piece and point.
   struct Crossing {
-    int other = -1;
+    int other = -1;  ///< the piece gone through, or -1 for
+    int line = -1;   ///< a Type-1 line entering the surface
     Vec3 x = Vec3::Zero();
     size_t index = 0;        ///< the crossing point's index in the tracing piece's polyline
     size_t other_index = 0;  ///< and in the other line's
@@ -525,6 +624,7 @@ class Tracer {
       if (other.parent == sl.parent && sl.parent >= 0 && (e.x - start).norm() < guard) return false;
       return true;
     });
+    if (const Join j = meet_entering_line(piece, m, p, r, guard, crossed); j != Join::None) return j;
     if (!hit) return Join::None;
     // Reaching the first stretch of another singular point's streamline is reaching that point.
     const auto& other = net_.streamlines[hit->piece];
@@ -547,13 +647,54 @@ class Tracer {
       sl.polyline.push_back(p.x);
       sl.radius.push_back(o.radius[*c]);
       triangles_[piece].push_back(-1);
-      crossed.push_back({hit->piece, p.x, sl.polyline.size() - 1, *c, tri});
+      crossed.push_back({hit->piece, -1, p.x, sl.polyline.size() - 1, *c, tri});
       return Join::Crossed;
     }
     sl.polyline.push_back(hit->x);
     sl.radius.push_back(hit->radius);
     triangles_[piece].push_back(-1);
     sl.end = LineEnd::Streamline;
+    sl.end_target = hit->piece;
+    return Join::Ended;
+  }
+
+  /// A Type-1 line entering the surface, met within r: gone through where it is met at more
+  /// than 45° away from its ends (at a point of the line, which both then share), as another
+  /// streamline would be; else the piece ends on it. Not near where the piece started: the
+  /// streamlines seeded at a carried line's end start where its entering line does.
+  Join meet_entering_line(int piece, const SurfaceMesh& m, SurfacePoint& p, double r, double guard,
+                          std::vector<Crossing>& crossed) {
+    auto& sl = net_.streamlines[piece];
+    const Vec3 start = sl.polyline.front();
+    const auto* hit = line_grid_.nearest(sl.surface, p.x, r, [&](const PointGrid::Entry& e) {
+      if ((e.x - start).norm() < guard) return false;
+      for (const auto& c : crossed)
+        if (c.line == e.piece && (e.x - c.x).norm() < guard) return false;
+      return true;
+    });
+    if (!hit) return Join::None;
+    const auto& line = sing_.lines[hit->piece].polyline;
+    const size_t k = hit->index;
+    const Vec3 x = line[k];
+    const bool inner = k > 0 && k + 1 < line.size() && (x - line.front()).norm() >= guard && (x - line.back()).norm() >= guard;
+    const Vec3 d = sl.polyline.size() >= 2 ? Vec3(sl.polyline.back() - sl.polyline[sl.polyline.size() - 2]) : Vec3::Zero();
+    const Vec3 t = inner ? Vec3(line[k + 1] - line[k - 1]) : Vec3::Zero();
+    const bool across = params_.cross_streamlines && inner && d.norm() > 0 && t.norm() > 0 &&
+                        std::abs(d.normalized().dot(t.normalized())) <= std::cos(kPi / 4);
+    const SurfacePoint on = closest_point(m, x);
+    sl.polyline.push_back(x);
+    sl.radius.push_back(radius_at(m, on));
+    triangles_[piece].push_back(-1);
+    if (across) {
+      p = {on.triangle, x};
+      Crossing c;
+      c.line = hit->piece;
+      c.x = x;
+      c.index = sl.polyline.size() - 1;
+      crossed.push_back(c);
+      return Join::Crossed;
+    }
+    sl.end = LineEnd::Singularity;
     sl.end_target = hit->piece;
     return Join::Ended;
   }
@@ -596,13 +737,34 @@ class Tracer {
     return false;
   }
 
+  /// A root seeded where a carried line enters a surface, that another piece ended on at its
+  /// start, is that piece's line traced from its other end (two carried lines' transitions
+  /// joined across a sheet). It ends on it, and once smoothed takes its points in reverse
+  /// (`retraced_`), so that both project along one medial line, each onto its own generator.
+  bool retraces_arrival(int piece) {
+    auto& sl = net_.streamlines[piece];
+    if (sl.parent >= 0 || sl.polyline.size() > 2 || sing_.lines[sl.singularity].type != SingularityType::Type1)
+      return false;
+    for (size_t i = 0; i < net_.streamlines.size(); ++i) {
+      const auto& o = net_.streamlines[i];
+      if (static_cast<int>(i) == piece || o.surface != sl.surface || o.end != LineEnd::Streamline ||
+          o.end_target != piece || o.polyline.size() < 2)
+        continue;
+      sl.end = LineEnd::Streamline;
+      sl.end_target = static_cast<int>(i);
+      retraced_.emplace_back(piece, static_cast<int>(i));
+      return true;
+    }
+    return false;
+  }
+
   /// Traces the piece; one that went through streamlines and then got lost ends at the first
   /// of them instead (joined there, as it would have without crossing).
   void trace(const Seed& seed) {
     std::vector<Crossing> crossed;
     trace_piece(seed, crossed);
     if (!end_at_first_crossing(seed.piece, crossed))
-      for (const auto& c : crossed) net_.crossings.push_back({seed.piece, c.other, c.x});
+      for (const auto& c : crossed) net_.crossings.push_back({seed.piece, c.other, c.line, c.x});
   }
 
   void trace_piece(const Seed& seed, std::vector<Crossing>& crossed) {
@@ -615,7 +777,7 @@ class Tracer {
     SurfacePoint p = seed.start;
     Vec3 dir = seed.direction;
     double travelled = 0;
-    if (join_arrival(piece)) return;
+    if (join_arrival(piece) || retraces_arrival(piece)) return;
     if (try_join(piece, m, p, travelled, crossed) == Join::Ended) return;
     const double max_length = params_.max_length * model_.diagonal;
     int short_steps = 0;
@@ -660,13 +822,13 @@ class Tracer {
     if (crossed.empty() || sl.end != LineEnd::Open) return false;
     // The lines crossed after the first are not crossed after all: their points move again.
     for (size_t i = 1; i < crossed.size(); ++i)
-      triangles_[crossed[i].other][crossed[i].other_index] = crossed[i].other_triangle;
+      if (crossed[i].other >= 0) triangles_[crossed[i].other][crossed[i].other_index] = crossed[i].other_triangle;
     const size_t n = crossed.front().index + 1;
     sl.polyline.resize(n);
     sl.radius.resize(n);
     triangles_[piece].resize(n);
-    sl.end = LineEnd::Streamline;
-    sl.end_target = crossed.front().other;
+    sl.end = crossed.front().other >= 0 ? LineEnd::Streamline : LineEnd::Singularity;
+    sl.end_target = crossed.front().other >= 0 ? crossed.front().other : crossed.front().line;
     sl.why.clear();
     return true;
   }
@@ -970,10 +1132,12 @@ class Tracer {
   const geometry::ExactGeometry& exact_;
   const NetworkParams& params_;
   PointGrid grid_;
+  PointGrid line_grid_;  ///< points of the Type-1 lines entering surfaces (`piece`: the line)
   std::vector<std::unique_ptr<SurfaceMesh>> meshes_;
   std::map<std::pair<int, int>, int> gen_of_;
   std::map<std::pair<int, int>, int> singular_triangle_;  ///< (surface, triangle) → Type-2 line
   std::deque<Seed> queue_;
+  std::vector<std::pair<int, int>> retraced_;  ///< (piece, the piece whose line it takes in reverse)
   std::map<int, std::vector<std::pair<Vec3, int>>> crossings_;  ///< per surface: where pieces entered it
   static constexpr int kMaxGenerations = 64;
   std::vector<std::vector<int>> triangles_;                ///< per piece, per point: its triangle (-1 unknown)

@@ -7,7 +7,10 @@
 // smooth; it stops on the boundary (ball radius → 0), at a singularity, or where it comes
 // within r/3 of another streamline (r the local radius) running its way, which it then joins.
 // A streamline met across (at more than 45°) is crossed, so that the blocks on both sides
-// of it meet face to face rather than at a T.
+// of it meet face to face rather than at a T; a Type-1 line entering a surface is met the
+// same way. Where a carried line leaves its edge for a surface, streamlines start across the
+// edge's other surfaces (the cut where the blocks around the edge change their layout); an
+// entering line that ends on a medial edge is carried on across it like a streamline.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -86,7 +89,8 @@ struct LineNetwork {
   /// both polylines.
   struct Crossing {
     int piece = -1;  ///< the piece that crossed
-    int other = -1;  ///< the piece it went through
+    int other = -1;  ///< the piece it went through, or -1 for
+    int line = -1;   ///< the Type-1 line entering the surface it went through
     Vec3 x = Vec3::Zero();
   };
   std::vector<Crossing> crossings;

@@ -277,7 +277,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
       // medial stage asks.
       int near = 0;
       for (size_t t = 0; t < m.mesh.triangles.size() && near < 300; ++t) {
-        if (m.mesh.triangle_face[t].index() != static_cast<int>(f)) continue;
+        if (m.mesh.triangle_face[t].index() != f) continue;
         for (int corner = 0; corner < 3; ++corner, ++near) {
           const Vec3 node = m.mesh.points[m.mesh.triangles[t][corner]];
           const Vec3 n = reference.face_normal(FaceId(static_cast<int>(f)), node);

@@ -255,15 +255,18 @@ TEST(HexMeshSweepRoute, OneMedialBlockGivesWayToABetterSweep) {
   EXPECT_GT(box.quality.min_scaled_jacobian, 0.999);
 }
 
-// The flip prism: its Type-1 line's partition surfaces end inside the solid, so the medial
-// route does not split. Uncut, it is one swept block between its end triangles (a twisted
-// one), which the structured mesher meshes better than the sweep route does.
+// The flip prism: its partition surfaces close (the cut where its Type-1 line leaves the axis
+// included), so the medial route splits it, but into regions that are not blocks: the
+// positive line on a seam of three generators has 3 partition surfaces, not the 5 its index
+// asks for, so the regions around it have 5 logical faces. Uncut, it is one swept block
+// between its end triangles (a twisted one), which the structured mesher meshes better than
+// the sweep route does.
 TEST(HexMeshSweepRoute, FlipPrismIsOneSweptBlockAfterTheMedialRouteFails) {
   const auto& run = pipeline_run("builtin:flip_prism");
   ASSERT_TRUE(run.failure.empty()) << run.failure;
   const auto& r = run.network.fields.medial.report;
   EXPECT_EQ(r.at("route"), "medial, then one block");
-  EXPECT_NE(r.at("one_block").at("because").get<std::string>().find("ends inside the solid"), std::string::npos);
+  EXPECT_NE(r.at("one_block").at("because").get<std::string>().find("is not a block"), std::string::npos);
   EXPECT_EQ(r.at("one_block").at("kind"), "swept");
   EXPECT_EQ(r.at("sweep").at("why_not"), "the solid as one block meshes better");
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Swept), 1);

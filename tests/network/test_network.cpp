@@ -274,6 +274,64 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
   }
 }
 
+// The HexMe models whose partition surfaces do not close yet, nor all meet along shared lines:
+// a ratchet on their open border (diagonals) and crossing pairs while they are worked on (in
+// session 11: s10o 2.09 and 8, s14o 1.61 and 4, i10o 1.63 and 10; i10o then 0.41 and 2 once
+// its entering lines were met by streamlines, joined across its plate and carried on across
+// seams, and its carried lines' transitions closed).
+TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
+  const std::map<std::string, std::pair<double, size_t>> most = {
+      {"s10o_cyl_cutsphere.step", {2.1, 8}}, {"s14o_cube_corner_sub_sphere.step", {1.62, 4}}, {"i10o_simp.step", {0.45, 2}}};
+  for (const auto& [model, limit] : most) {
+    const auto& run = network_run(test::model_path("hexme/" + model)).run;
+    const auto& p = run.partition;
+    const double open = p.open.length / run.fields.medial.boundary.diagonal;
+    std::cout << model << ": open " << open << " diagonals, " << p.crossings.size() << " crossing pairs\n";
+    EXPECT_LE(open, limit.first) << model;
+    EXPECT_LE(p.crossings.size(), limit.second) << model;
+  }
+}
+
+// Type-1 lines entering a surface (i10o: where the two carried lines along the rib's foot
+// leave their medial edges). The two that enter the plate's mid-surface from either side run
+// to each other: they are one line across it, not two on top of each other. Streamlines meet
+// them as they meet each other (so no partition surface crosses theirs), and the two that
+// reach a seam of the rib carry on across it (so their strips do not stop inside the solid).
+TEST(NetworkEnteringLines, OneLineAcrossTheSheetMetByStreamlinesAndCarriedOnAcrossSeams) {
+  const auto& c = network_run(test::model_path("hexme/i10o_simp.step"));
+  const auto& sing = c.run.fields.singularities;
+  const auto& net = c.run.network;
+  const auto& part = c.run.partition;
+  std::vector<Eigen::Vector3d> carried_ends;
+  for (const auto& l : sing.lines)
+    if (l.type == network::SingularityType::Type1 && !l.surface.valid())
+      carried_ends.insert(carried_ends.end(), {l.polyline.front(), l.polyline.back()});
+  auto at_carried_end = [&](const Eigen::Vector3d& x) {
+    return std::any_of(carried_ends.begin(), carried_ends.end(), [&](const auto& e) { return (e - x).norm() < 1e-9; });
+  };
+  int entering = 0, across = 0;
+  std::set<int> entering_partitions;
+  for (size_t l = 0; l < sing.lines.size(); ++l) {
+    const auto& line = sing.lines[l];
+    if (line.type != network::SingularityType::Type1 || !line.surface.valid()) continue;
+    ++entering;
+    across += at_carried_end(line.polyline.front()) && at_carried_end(line.polyline.back());
+    for (const auto& [g, pid] : net.line_partitions[l]) entering_partitions.insert(pid);
+  }
+  EXPECT_EQ(entering, 3);
+  EXPECT_EQ(across, 1);
+  ASSERT_EQ(entering_partitions.size(), 6u);
+  for (const auto& [a, b] : part.crossings)
+    EXPECT_FALSE(entering_partitions.count(a) || entering_partitions.count(b)) << a << " crosses " << b;
+  for (const auto& sg : part.open.segments)
+    EXPECT_FALSE(entering_partitions.count(sg.surface)) << "partition " << sg.surface << " open at " << sg.a.transpose();
+  // Some streamlines end on an entering line (the plate's two positive points' separatrices).
+  int on_entering = 0;
+  for (const auto& sl : net.streamlines)
+    on_entering += sl.end == LineEnd::Singularity && sing.lines[sl.end_target].type == network::SingularityType::Type1;
+  EXPECT_GT(on_entering, 0);
+}
+
 // Paper Fig. 26: the thin half-disc plate's two negative singularities, 3 streamlines each; one
 // separatrix joins them, the other four reach the boundary: the mid-surface is cut into three
 // quadrilateral regions.
@@ -495,7 +553,7 @@ TEST(PartitionOpenBorder, StripsEndingInsideTheSolidAreOpen) {
 TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
   std::vector<std::string> inputs;
   for (const auto& s : test::builtin_specs())
-    if (s != "builtin:flip_prism") inputs.push_back(s);
+    inputs.push_back(s);
   for (const char* m : {"s01o_cube.step", "s02o_prism.step", "s03o_pentagon.step", "s04o_tetrahedron.step",
                         "s06o_dodecahedron.step"})
     inputs.push_back(test::model_path(std::string("hexme/") + m));
@@ -504,9 +562,13 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
     EXPECT_EQ(open.length, 0) << in << ": surface " << open.worst_surface << " ends " << open.worst << " inside at "
                               << open.worst_at.transpose();
   }
-  // None of those needed a closing strip (a piece projected onto its sheet's second generator
-  // because nothing else went on from its medial line).
-  for (const auto& in : inputs) EXPECT_EQ(network_run(in).run.partition.closing_strips, 0) << in;
+  // None of those but the flip prism (below) needed a closing strip (a piece projected onto its
+  // sheet's second generator because nothing else went on from its medial line).
+  for (const auto& in : inputs) {
+    if (in != "builtin:flip_prism") {
+      EXPECT_EQ(network_run(in).run.partition.closing_strips, 0) << in;
+    }
+  }
   // On s05o (a cube with a dome) three pieces had their partition surface end at their medial
   // line (0.36 diagonals of open border); their closing strips close it.
   const auto& s05o = network_run(test::model_path("hexme/s05o_cube_sphere.step")).run.partition;
@@ -514,26 +576,38 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
   EXPECT_EQ(s05o.open.length, 0);
   // The flip prism: its positive Type-1 line runs up the axis, then enters the sheet of the
   // corner whose angle opens past 45° and runs to that corner edge. The line's strips towards
-  // the three side faces stop where it leaves the axis; the entering line's strips towards the
-  // two faces of its sheet start on the same segments, so only the plane towards the third
-  // face stays open there: one end segment, one ball radius long (open_border.vtu).
+  // the two faces of that sheet go on along the entering line's; the one towards the third
+  // face is closed by streamlines from the transition across the two other sheets (and their
+  // closing strips): together a cut through the whole section there, where the blocks around
+  // the axis change their layout. Its flat triangles add up to the section's area at that
+  // height (the twisted face is ruled between the end edges B0C0 and B1C1, so the apex C moves
+  // linearly from C0 to C1 and the section with base AB = 2 has area C_y).
   const auto& flip_run = network_run("builtin:flip_prism");
   const auto& flip = flip_run.run.partition;
+  EXPECT_EQ(flip.open.length, 0);
   const network::SingularityLine* carried = nullptr;
   for (const auto& l : flip_run.run.fields.singularities.lines)
     if (l.type == network::SingularityType::Type1 && !l.surface.valid()) carried = &l;
   ASSERT_NE(carried, nullptr);
-  const double r_end = flip_run.exact->distance_to_boundary(carried->polyline.back());
-  ASSERT_FALSE(flip.open.segments.empty());
-  double total = 0;
-  for (const auto& sg : flip.open.segments) {
-    total += (sg.b - sg.a).norm();
-    EXPECT_EQ(sg.surface, flip.open.segments.front().surface);
-    EXPECT_FALSE(sg.line);
-    EXPECT_LT(std::min((sg.a - carried->polyline.back()).norm(), (sg.b - carried->polyline.back()).norm()), 1e-9);
-  }
-  EXPECT_NEAR(total, flip.open.length, 1e-12 * flip.open.length);  // the segments add up to it
-  EXPECT_NEAR(total, r_end, 0.02 * r_end);
+  const double z_t = carried->polyline.back().z();
+  EXPECT_GT(z_t, 1);
+  EXPECT_LT(z_t, 5);
+  const double deg = std::acos(-1.0) / 180;
+  const double c0y = 2 * std::sin(40 * deg) / std::sin(80 * deg) * std::sin(40 * deg);
+  const double c1y = 2 * std::sin(50 * deg) * std::sin(40 * deg);
+  const double section = c0y + z_t / 6 * (c1y - c0y);
+  double flat = 0;
+  for (const auto& ps : flip.surfaces)
+    for (const auto& t : ps.triangles) {
+      const Eigen::Vector3d n = (ps.points[t[1]] - ps.points[t[0]]).cross(ps.points[t[2]] - ps.points[t[0]]);
+      if (n.norm() > 0 && std::abs(n.normalized().z()) > 0.95) flat += 0.5 * n.norm();
+    }
+  EXPECT_NEAR(flat, section, 0.05 * section);
+  int from_transition = 0;
+  for (const auto& sl : flip_run.run.network.streamlines)
+    from_transition += sl.parent < 0 && (sl.polyline.front() - carried->polyline.back()).norm() < 1e-9;
+  EXPECT_EQ(from_transition, 2);  // one on each other sheet holding the third face
+  EXPECT_GT(flip.closing_strips, 0);
   for (const auto& in : inputs) EXPECT_TRUE(network_run(in).run.partition.open.segments.empty()) << in;
 }
 
@@ -597,8 +671,12 @@ TEST(NetworkRobustness, TinyRigidMotionsKeepTheNetwork) {
       EXPECT_EQ(signature(run.fields.singularities, run.network), signature(base.fields.singularities, base.network))
           << what.str();
       EXPECT_EQ(run.network.dangling, 0) << what.str();
-      if (base.partition.open.length == 0) EXPECT_EQ(run.partition.open.length, 0) << what.str();
-      if (base.partition.crossings.empty()) EXPECT_TRUE(run.partition.crossings.empty()) << what.str();
+      if (base.partition.open.length == 0) {
+        EXPECT_EQ(run.partition.open.length, 0) << what.str();
+      }
+      if (base.partition.crossings.empty()) {
+        EXPECT_TRUE(run.partition.crossings.empty()) << what.str();
+      }
     }
   }
   fs::remove_all(dir);
