@@ -47,13 +47,16 @@ void BM_MedialStage(benchmark::State& state) {
   state.SetLabel(network_input(static_cast<int>(state.range(0))));
 }
 
-/// Stages 5–6 on the fields of the same model.
+/// Stages 5–6 on the fields of the same model, as the pipeline runs them (with the closer).
 void BM_NetworkAndPartition(benchmark::State& state) {
   const auto& f = bench::medial_fixture(network_input(static_cast<int>(state.range(0))));
   const Fields& fl = fields(f);
+  const network::Closer closer = [&](const network::LineNetwork& net) {
+    return partition::closing_generators(f.medial, fl.sing, net, f.model, *f.exact);
+  };
   std::size_t pieces = 0;
   for (auto _ : state) {
-    const auto net = network::trace_network(f.medial, fl.cross, fl.sing, f.model, *f.exact);
+    const auto net = network::trace_network(f.medial, fl.cross, fl.sing, f.model, *f.exact, {}, closer);
     benchmark::DoNotOptimize(partition::build_partition(f.medial, fl.sing, net, f.model, *f.exact));
     pieces = net.streamlines.size();
   }

@@ -216,7 +216,11 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
 
   Stopwatch t_net;
   ctx.report("streamlines", 0);
-  run.network = network::trace_network(mo, run.fields.crossfield, run.fields.singularities, b, exact, options.network);
+  const auto& sing = run.fields.singularities;
+  const network::Closer closer = [&](const network::LineNetwork& net) {
+    return partition::closing_generators(mo, sing, net, b, exact);
+  };
+  run.network = network::trace_network(mo, run.fields.crossfield, sing, b, exact, options.network, closer);
   r["time"]["network_s"] = t_net.seconds();
   const auto& net = run.network;
   nlohmann::json ends = nlohmann::json::object();
@@ -234,6 +238,7 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                   {"dangling", net.dangling},
                   {"crossings", net.crossings.size()},
                   {"fallback_seeds", net.fallback_seeds},
+                  {"closed", net.closed.size()},
                   {"ends", ends}};
 
   Stopwatch t_part;

@@ -94,8 +94,9 @@ struct Seed {
 class Tracer {
  public:
   Tracer(const medial::MedialObject& mo, const crossfield::CrossField& field, const Singularities& sing,
-         const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact, const NetworkParams& params)
-      : mo_(mo), field_(field), sing_(sing), model_(model), exact_(exact), params_(params),
+         const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact, const NetworkParams& params,
+         const Closer& closer)
+      : mo_(mo), field_(field), sing_(sing), model_(model), exact_(exact), params_(params), closer_(closer),
         grid_(std::max(mo.spacing, model.diagonal / 64)), line_grid_(std::max(mo.spacing, model.diagonal / 64)),
         meshes_(mo.surfaces.size()),
         gen_of_(generator_of_entity(mo)) {
@@ -122,25 +123,21 @@ class Tracer {
       else if (line.surface.valid())
         project_entering_type1(static_cast<int>(l));
     }
-    const int cap = 200 * static_cast<int>(std::max<size_t>(1, net_.streamlines.size())) + 1000;
-    while (!queue_.empty()) {
-      Seed s = queue_.front();
-      queue_.pop_front();
-      if (static_cast<int>(net_.streamlines.size()) > cap) {
-        net_.streamlines[s.piece].end = LineEnd::Open;
-        net_.streamlines[s.piece].why = "too many pieces";
-        continue;
+    cap_ = 200 * static_cast<int>(std::max<size_t>(1, net_.streamlines.size())) + 1000;
+    trace_queue(0);
+    // Pieces whose partition surface would end at their medial line get their sheet's other
+    // generator, and go on across the seams they reach into the sheets holding it.
+    for (int round = 0; closer_ && round < params_.closing_rounds; ++round) {
+      const size_t first = net_.streamlines.size();
+      for (const auto& [piece, g] : closer_(net_)) {
+        auto& assoc = net_.streamlines[piece].associated;
+        if (std::count(assoc.begin(), assoc.end(), g)) continue;
+        assoc.insert(std::upper_bound(assoc.begin(), assoc.end(), g), g);
+        net_.closed.emplace_back(piece, g);
+        if (net_.streamlines[piece].end == LineEnd::MedialEdge) carry_on(piece, g);
       }
-      trace(s);
-    }
-    smooth();
-    for (const auto& [piece, other] : retraced_) {
-      auto& a = net_.streamlines[piece];
-      auto& b = net_.streamlines[other];
-      b.polyline.back() = a.polyline.front();
-      b.radius.back() = a.radius.front();
-      a.polyline.assign(b.polyline.rbegin(), b.polyline.rend());
-      a.radius.assign(b.radius.rbegin(), b.radius.rend());
+      if (net_.streamlines.size() == first) break;
+      trace_queue(first);
     }
     for (const auto& p : net_.streamlines) net_.dangling += p.end == LineEnd::Open;
     return std::move(net_);
@@ -452,6 +449,45 @@ class Tracer {
     }
   }
 
+  /// Traces the queue, then smooths the pieces from `first` on (the earlier ones are smoothed
+  /// already) and lets retraced pieces take their lines.
+  void trace_queue(size_t first) {
+    const size_t retraced_before = retraced_.size();
+    while (!queue_.empty()) {
+      Seed s = queue_.front();
+      queue_.pop_front();
+      if (static_cast<int>(net_.streamlines.size()) > cap_) {
+        net_.streamlines[s.piece].end = LineEnd::Open;
+        net_.streamlines[s.piece].why = "too many pieces";
+        continue;
+      }
+      trace(s);
+    }
+    smooth(first);
+    for (size_t k = retraced_before; k < retraced_.size(); ++k) {
+      auto& a = net_.streamlines[retraced_[k].first];
+      auto& b = net_.streamlines[retraced_[k].second];
+      b.polyline.back() = a.polyline.front();
+      b.radius.back() = a.radius.front();
+      a.polyline.assign(b.polyline.rbegin(), b.polyline.rend());
+      a.radius.assign(b.radius.rbegin(), b.radius.rend());
+    }
+  }
+
+  /// A piece ending on a seam, just given generator g: it goes on into the surfaces there that
+  /// hold g and that none of its continuations is on yet.
+  void carry_on(int piece, int g) {
+    const auto& sl = net_.streamlines[piece];
+    if (sl.polyline.size() < 2) return;
+    const SurfaceMesh& m = mesh(sl.surface);
+    const Vec3 x = sl.polyline.back();
+    const SurfacePoint p{closest_point(m, x).triangle, x};
+    if (p.triangle < 0) return;
+    const Vec3 d = x - sl.polyline[sl.polyline.size() - 2];
+    if (d.norm() == 0) return;
+    finish_on_border(piece, p, d.normalized(), g);
+  }
+
   /// Where a carried line leaves its medial edge and enters one of the edge's surfaces (a
   /// Type-1 line on that surface starts at `end`, or ends there when it crosses the surface
   /// from another carried line: join_retraced_entering_lines), its partition surfaces towards that
@@ -737,14 +773,14 @@ class Tracer {
     return false;
   }
 
-  /// A root seeded where a carried line enters a surface, that another piece ended on at its
-  /// start, is that piece's line traced from its other end (two carried lines' transitions
-  /// joined across a sheet). It ends on it, and once smoothed takes its points in reverse
-  /// (`retraced_`), so that both project along one medial line, each onto its own generator.
+  /// A piece not traced yet (a root's or a continuation's first points) that another piece
+  /// ended on is that piece's line traced from its other end: two carried lines' transitions
+  /// joined across a sheet, or two continuations that cross a sheet towards each other. It
+  /// ends on it, and once smoothed takes its points in reverse (`retraced_`), so that both
+  /// project along one medial line, each onto its own generators.
   bool retraces_arrival(int piece) {
     auto& sl = net_.streamlines[piece];
-    if (sl.parent >= 0 || sl.polyline.size() > 2 || sing_.lines[sl.singularity].type != SingularityType::Type1)
-      return false;
+    if (sl.polyline.size() > 3) return false;
     for (size_t i = 0; i < net_.streamlines.size(); ++i) {
       const auto& o = net_.streamlines[i];
       if (static_cast<int>(i) == piece || o.surface != sl.surface || o.end != LineEnd::Streamline ||
@@ -835,10 +871,12 @@ class Tracer {
 
   /// The piece reached its surface's border at p going along dir: the boundary (radius → 0),
   /// or a medial edge, where it continues into the other surfaces sharing a generator with it.
-  void finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir) {
+  void finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir, int only_generator = -1) {
     const MedialSurfaceId s = net_.streamlines[piece].surface;
     const SurfaceMesh& m = mesh(s);
     const double r = radius_at(m, p);
+    const bool again = only_generator >= 0;  // carried on once more, onto that generator only
+    if (again && r < params_.boundary_radius * mo_.spacing) return;
     if (r < params_.boundary_radius * mo_.spacing) {
       end_on_boundary(piece, dir);
       return;
@@ -862,6 +900,8 @@ class Tracer {
     if (best_e.valid() && best_d <= seam_distance) {
       next = mo_.edges[best_e.index()].surfaces;
       add_sheets_past_concave_feet(mo_.edges[best_e.index()].generators, best_x, r, next);
+    } else if (again) {
+      return;
     } else if (r < params_.boundary_band * mo_.spacing) {
       // The surface's mesh stops short of the boundary (its last ring of balls is still a
       // little away from the convex edge).
@@ -885,7 +925,7 @@ class Tracer {
     }
     // A continuation that cannot get into its surface (it meets the border at once) stops
     // here rather than bouncing between the surfaces at a junction.
-    if (net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
+    if (!again && net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
       net_.streamlines[piece].end = LineEnd::Open;
       net_.streamlines[piece].why = "stuck at a seam (its continuation met the border at once)";
       return;
@@ -895,11 +935,17 @@ class Tracer {
     // The piece and its continuations meet exactly on the seam, so that their partition
     // strips share their end lines (a gap there leaves the cut open).
     const double seam_r = exact_.distance_to_boundary_fast(best_x);
-    if ((best_x - p.x).norm() > 0) push_point_raw(piece, best_x, seam_r);
-    const std::vector<int> assoc = net_.streamlines[piece].associated;
+    if (again) {
+      best_x = p.x;  // the piece's end, on the seam already
+    } else if ((best_x - p.x).norm() > 0) {
+      push_point_raw(piece, best_x, seam_r);
+    }
+    const std::vector<int> assoc = again ? std::vector<int>{only_generator} : net_.streamlines[piece].associated;
+    std::set<MedialSurfaceId> taken;
+    for (int c : net_.streamlines[piece].children) taken.insert(net_.streamlines[c].surface);
     int joined_to = -1;
     for (MedialSurfaceId s2 : next) {
-      if (s2 == s) continue;
+      if (s2 == s || (again && taken.count(s2))) continue;
       const std::vector<int> shared = shared_generators(s2, assoc, best_x, r);
       if (shared.empty()) continue;
       if (!has_field(s2)) {
@@ -990,7 +1036,7 @@ class Tracer {
       push_point(id, in);
       queue_.push_back({id, in, go});
     }
-    if (net_.streamlines[piece].children.empty()) {
+    if (!again && net_.streamlines[piece].children.empty()) {
       if (joined_to >= 0) {
         // Joined where the other piece entered: the line jumps onto it there.
         const auto& other = net_.streamlines[joined_to];
@@ -1083,8 +1129,8 @@ class Tracer {
   /// A few Laplacian passes on every piece; the ends stay, the other points move by walking
   /// on the surface towards their smoothed position (so they stay on it), and take the
   /// radius found there.
-  void smooth() {
-    for (size_t i = 0; i < net_.streamlines.size(); ++i) {
+  void smooth(size_t first) {
+    for (size_t i = first; i < net_.streamlines.size(); ++i) {
       auto& sl = net_.streamlines[i];
       auto& pl = sl.polyline;
       if (pl.size() < 3) continue;
@@ -1107,7 +1153,8 @@ class Tracer {
         if (triangles_[i][k] >= 0) sl.radius[k] = radius_at(m, {triangles_[i][k], pl[k]});
     }
     // A joined end goes where the line it joined now passes.
-    for (auto& sl : net_.streamlines) {
+    for (size_t i = first; i < net_.streamlines.size(); ++i) {
+      auto& sl = net_.streamlines[i];
       if (sl.end != LineEnd::Streamline || sl.end_target < 0 || sl.polyline.size() < 2) continue;
       const auto& target = net_.streamlines[sl.end_target];
       Vec3 best = sl.polyline.back();
@@ -1131,6 +1178,8 @@ class Tracer {
   const geometry::BoundaryModel& model_;
   const geometry::ExactGeometry& exact_;
   const NetworkParams& params_;
+  const Closer& closer_;
+  int cap_ = 0;  ///< most pieces before giving up (a runaway network)
   PointGrid grid_;
   PointGrid line_grid_;  ///< points of the Type-1 lines entering surfaces (`piece`: the line)
   std::vector<std::unique_ptr<SurfaceMesh>> meshes_;
@@ -1148,8 +1197,9 @@ class Tracer {
 
 LineNetwork trace_network(const medial::MedialObject& mo, const crossfield::CrossField& field,
                           const Singularities& sing, const geometry::BoundaryModel& model,
-                          const geometry::ExactGeometry& exact, const NetworkParams& params) {
-  return Tracer(mo, field, sing, model, exact, params).run();
+                          const geometry::ExactGeometry& exact, const NetworkParams& params,
+                          const Closer& closer) {
+  return Tracer(mo, field, sing, model, exact, params, closer).run();
 }
 
 }  // namespace mhx::network

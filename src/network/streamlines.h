@@ -13,6 +13,7 @@
 // entering line that ends on a medial edge is carried on across it like a streamline.
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ struct NetworkParams {
   double max_length = 2.0;
   /// Laplacian smoothing passes on each piece (ends fixed, points kept on the surface).
   int smoothing = 3;
+  /// Rounds of closing (with a closer): pieces closed onto their sheet's other generator are
+  /// carried on across the seams they reach into the sheets holding it, and those traced.
+  int closing_rounds = 2;
 };
 
 struct LineNetwork {
@@ -101,11 +105,19 @@ struct LineNetwork {
   /// Per singularity line: the partition id of each of its touching generators (Type-1 lines
   /// carried by a medial edge: the partition surface from the line towards that generator).
   std::vector<std::vector<std::pair<int, int>>> line_partitions;  ///< (generator, partition)
+  /// Pieces given their sheet's other generator by the closer (see trace_network): (piece,
+  /// generator). Their continuations across seams carry that generator on.
+  std::vector<std::pair<int, int>> closed;
 };
+
+/// \brief Given the network traced so far, the pieces whose partition surface would end at
+/// their medial line, each with the generator that closes it (partition::closing_generators).
+using Closer = std::function<std::vector<std::pair<int, int>>(const LineNetwork&)>;
 
 /// \brief Traces the streamlines of every singularity line.
 LineNetwork trace_network(const medial::MedialObject& mo, const crossfield::CrossField& field,
                           const Singularities& sing, const geometry::BoundaryModel& model,
-                          const geometry::ExactGeometry& exact, const NetworkParams& params = {});
+                          const geometry::ExactGeometry& exact, const NetworkParams& params = {},
+                          const Closer& closer = {});
 
 }  // namespace mhx::network

@@ -204,41 +204,59 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
   return out;
 }
 
-Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,
-                          const network::LineNetwork& net, const geometry::BoundaryModel& model,
-                          const geometry::ExactGeometry& exact) {
-  Partition out;
-  out.surfaces.resize(net.partitions);
-  for (int i = 0; i < net.partitions; ++i) out.surfaces[i].id = i;
-  const double tiny = 1e-14 * model.diagonal * model.diagonal;
+namespace {
 
-  auto project = [&](const std::vector<Vec3>& line, int generator, BoundaryLine& bl) {
-    std::vector<Vec3> line_kept;
+/// Boundary lines and strips of every streamline piece and of the lines' own partition
+/// surfaces; `piece_of_strip`: which piece each strip projects, (partition id, strip index).
+struct Projected {
+  Partition partition;
+  std::map<std::pair<int, int>, int> piece_of_strip;
+};
+
+class Projector {
+ public:
+  Projector(const medial::MedialObject& mo, const network::LineNetwork& net, const geometry::BoundaryModel& model,
+            const geometry::ExactGeometry& exact, Projected& out)
+      : mo_(mo), net_(net), model_(model), exact_(exact), out_(out),
+        tiny_(1e-14 * model.diagonal * model.diagonal) {}
+
+  /// The feet of `line` on `generator` into bl; returns the points that have one.
+  std::vector<Vec3> project(const std::vector<Vec3>& line, int generator, BoundaryLine& bl) {
+    std::vector<Vec3> kept;
     for (const Vec3& x : line) {
-      const auto foot = network::closest_on_generator(mo.generators[generator], model, exact, x);
+      const auto foot = network::closest_on_generator(mo_.generators[generator], model_, exact_, x);
       if (!foot) {
-        ++out.missing_feet;
+        ++out_.partition.missing_feet;
         continue;
       }
-      line_kept.push_back(x);
+      kept.push_back(x);
       bl.points.push_back(*foot);
     }
-    return line_kept;
-  };
-  // Which streamline piece each strip projects: (partition id, strip index) → piece.
-  std::map<std::pair<int, int>, int> piece_of_strip;
-  auto record = [&](BoundaryLine bl, const std::vector<Vec3>& line_kept) {
+    return kept;
+  }
+
+  void record(BoundaryLine bl, const std::vector<Vec3>& line_kept) {
     if (bl.points.size() < 2) return;
-    if (bl.partition >= 0 && bl.partition < net.partitions) {
-      auto& ps = out.surfaces[bl.partition];
+    if (bl.partition >= 0 && bl.partition < net_.partitions) {
+      auto& ps = out_.partition.surfaces[bl.partition];
       if (ps.singularity < 0) ps.singularity = bl.singularity;
-      add_strip(ps, line_kept, bl.points, tiny);
-      if (bl.streamline >= 0) piece_of_strip[{ps.id, static_cast<int>(ps.strips.size())}] = bl.streamline;
+      add_strip(ps, line_kept, bl.points, tiny_);
+      if (bl.streamline >= 0) out_.piece_of_strip[{ps.id, static_cast<int>(ps.strips.size())}] = bl.streamline;
       ps.strips.push_back({line_kept, bl.points});
     }
-    out.boundary_lines.push_back(std::move(bl));
-  };
+    out_.partition.boundary_lines.push_back(std::move(bl));
+  }
 
+ private:
+  const medial::MedialObject& mo_;
+  const network::LineNetwork& net_;
+  const geometry::BoundaryModel& model_;
+  const geometry::ExactGeometry& exact_;
+  Projected& out_;
+  double tiny_;
+};
+
+void project_network(const network::Singularities& sing, const network::LineNetwork& net, Projector& projector) {
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
@@ -248,8 +266,8 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
       bl.singularity = sl.singularity;
       bl.generator = g;
       bl.partition = sl.partition;
-      const auto kept = project(sl.polyline, g, bl);
-      record(std::move(bl), kept);
+      const auto kept = projector.project(sl.polyline, g, bl);
+      projector.record(std::move(bl), kept);
     }
   }
   for (size_t l = 0; l < sing.lines.size() && l < net.line_partitions.size(); ++l) {
@@ -258,55 +276,105 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
       bl.singularity = static_cast<int>(l);
       bl.generator = g;
       bl.partition = pid;
-      const auto kept = project(sing.lines[l].polyline, g, bl);
-      record(std::move(bl), kept);
+      const auto kept = projector.project(sing.lines[l].polyline, g, bl);
+      projector.record(std::move(bl), kept);
     }
   }
-  // A piece projected onto one of its sheet's generators only (the other would put a dihedral
-  // angle into the partition surface, paper §6) leaves the surface ending at its medial line.
-  // Where no other partition surface goes on from that line (over half its length), the
-  // surface cannot close a region: the piece is projected onto the sheet's other generator
-  // too, dihedral and all.
-  const double cell = std::max(mo.spacing, model.diagonal / 128), tolerance = 1e-3 * model.diagonal;
-  {
-    std::map<int, double> open_line;  // piece → open length of its medial line
-    for (const auto& o : open_segments(out.surfaces, exact, tolerance, cell))
-      if (o.line)
-        if (const auto it = piece_of_strip.find({o.surface, o.strip}); it != piece_of_strip.end())
-          open_line[it->second] += o.length;
-    for (const auto& [i, open] : open_line) {
-      const auto& sl = net.streamlines[i];
-      double length = 0;
-      for (size_t k = 0; k + 1 < sl.polyline.size(); ++k) length += (sl.polyline[k + 1] - sl.polyline[k]).norm();
-      if (!sl.surface.valid() || open < 0.5 * length) continue;
-      for (int g : mo.surfaces[sl.surface.index()].generators) {
-        if (g < 0 || std::count(sl.associated.begin(), sl.associated.end(), g)) continue;
-        // Only where g is touched all along: every foot one ball radius away (else the
-        // strip would not be the sweep of touching vectors).
-        BoundaryLine bl;
-        bl.streamline = i;
-        bl.singularity = sl.singularity;
-        bl.generator = g;
-        bl.partition = sl.partition;
-        bool touched = true;
-        for (size_t k = 0; k < sl.polyline.size() && touched; ++k) {
-          const auto foot = network::closest_on_generator(mo.generators[g], model, exact, sl.polyline[k]);
-          touched = foot && std::abs((*foot - sl.polyline[k]).norm() - sl.radius[k]) <=
-                                0.02 * sl.radius[k] + 0.1 * mo.spacing;
-          if (touched) bl.points.push_back(*foot);
-        }
-        if (!touched) continue;
-        record(std::move(bl), sl.polyline);
-        ++out.closing_strips;
+}
+
+/// A piece projected onto one of its sheet's generators only (the other would put a dihedral
+/// angle into the partition surface, paper §6) leaves the surface ending at its medial line.
+/// Where no other partition surface goes on from that line (over half its length), the
+/// surface cannot close a region: the piece is to be projected onto the sheet's other
+/// generator too, dihedral and all. Only where that generator is touched all along (every
+/// foot one ball radius away, else the strip would not be the sweep of touching vectors).
+/// Returns those (piece, generator) pairs, with the feet.
+struct Closing {
+  int piece = -1, generator = -1;
+  std::vector<Vec3> feet;
+};
+std::vector<Closing> closings(const medial::MedialObject& mo, const network::LineNetwork& net,
+                              const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
+                              const Projected& projected, double tolerance, double cell) {
+  std::map<int, double> open_line;  // piece → open length of its medial line
+  for (const auto& o : open_segments(projected.partition.surfaces, exact, tolerance, cell))
+    if (o.line)
+      if (const auto it = projected.piece_of_strip.find({o.surface, o.strip}); it != projected.piece_of_strip.end())
+        open_line[it->second] += o.length;
+  std::vector<Closing> out;
+  for (const auto& [i, open] : open_line) {
+    const auto& sl = net.streamlines[i];
+    if (!sl.surface.valid() || open < 0.5 * sl.length()) continue;
+    for (int g : mo.surfaces[sl.surface.index()].generators) {
+      if (g < 0 || std::count(sl.associated.begin(), sl.associated.end(), g)) continue;
+      Closing c{i, g, {}};
+      bool touched = true;
+      for (size_t k = 0; k < sl.polyline.size() && touched; ++k) {
+        const auto foot = network::closest_on_generator(mo.generators[g], model, exact, sl.polyline[k]);
+        touched = foot && std::abs((*foot - sl.polyline[k]).norm() - sl.radius[k]) <= 0.02 * sl.radius[k] + 0.1 * mo.spacing;
+        if (touched) c.feet.push_back(*foot);
       }
+      if (touched) out.push_back(std::move(c));
     }
+  }
+  return out;
+}
+
+Projected projected_network(const medial::MedialObject& mo, const network::Singularities& sing,
+                            const network::LineNetwork& net, const geometry::BoundaryModel& model,
+                            const geometry::ExactGeometry& exact) {
+  Projected out;
+  out.partition.surfaces.resize(net.partitions);
+  for (int i = 0; i < net.partitions; ++i) out.partition.surfaces[i].id = i;
+  Projector projector(mo, net, model, exact, out);
+  project_network(sing, net, projector);
+  return out;
+}
+
+double closing_cell(const medial::MedialObject& mo, const geometry::BoundaryModel& model) {
+  return std::max(mo.spacing, model.diagonal / 128);
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> closing_generators(const medial::MedialObject& mo, const network::Singularities& sing,
+                                                    const network::LineNetwork& net,
+                                                    const geometry::BoundaryModel& model,
+                                                    const geometry::ExactGeometry& exact) {
+  const Projected projected = projected_network(mo, sing, net, model, exact);
+  std::vector<std::pair<int, int>> out;
+  for (const auto& c : closings(mo, net, model, exact, projected, 1e-3 * model.diagonal, closing_cell(mo, model)))
+    out.emplace_back(c.piece, c.generator);
+  return out;
+}
+
+Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,
+                          const network::LineNetwork& net, const geometry::BoundaryModel& model,
+                          const geometry::ExactGeometry& exact) {
+  Projected projected = projected_network(mo, sing, net, model, exact);
+  Partition& out = projected.partition;
+  const double cell = closing_cell(mo, model), tolerance = 1e-3 * model.diagonal;
+  // The network closed some pieces itself (and carried them on across seams onto that
+  // generator); the rest are closed here.
+  out.closing_strips = static_cast<int>(net.closed.size());
+  Projector projector(mo, net, model, exact, projected);
+  for (auto& c : closings(mo, net, model, exact, projected, tolerance, cell)) {
+    const auto& sl = net.streamlines[c.piece];
+    BoundaryLine bl;
+    bl.streamline = c.piece;
+    bl.singularity = sl.singularity;
+    bl.generator = c.generator;
+    bl.partition = sl.partition;
+    bl.points = std::move(c.feet);
+    projector.record(std::move(bl), sl.polyline);
+    ++out.closing_strips;
   }
   for (const auto& bl : out.boundary_lines)
     for (const Vec3& x : bl.points)
       out.max_boundary_gap = std::max(out.max_boundary_gap, exact.distance_to_boundary_fast(x) / model.diagonal);
   out.crossings = find_crossings(out.surfaces, cell);
   out.open = open_border(out.surfaces, exact, tolerance, cell);
-  return out;
+  return std::move(out);
 }
 
 }  // namespace mhx::partition

@@ -50,7 +50,8 @@ struct Partition {
   double max_boundary_gap = 0;
   int missing_feet = 0;                        ///< points of medial lines with no foot on their generator
   /// Strips added to close a partition surface: a piece projected onto one of its sheet's two
-  /// generators, whose medial line no other strip went on from, also projected onto the other.
+  /// generators, whose medial line no other strip went on from, also projected onto the other
+  /// (those the network closed itself, LineNetwork::closed, and those closed here).
   int closing_strips = 0;
   /// Pairs of partition surfaces that cross: an edge of one's triangles pierces the inside of
   /// the other's (meeting along shared lines, or touching, does not count).
@@ -81,6 +82,15 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
 /// \brief Pairs (id, id) of surfaces whose triangles cross: an edge of one pierces the inside of
 /// a triangle of the other (away from its edges). `cell`: grid size for the search.
 std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurface>& surfaces, double cell);
+
+/// \brief The pieces of the network whose partition surface ends at their medial line (no other
+/// strip goes on from over half of it), each with its sheet's other generator, touched all
+/// along: projected onto it too, the surface can close a region (Partition::closing_strips).
+/// For network::trace_network's closer, which carries such pieces on across seams onto it.
+std::vector<std::pair<int, int>> closing_generators(const medial::MedialObject& mo, const network::Singularities& sing,
+                                                    const network::LineNetwork& net,
+                                                    const geometry::BoundaryModel& model,
+                                                    const geometry::ExactGeometry& exact);
 
 /// \brief Boundary lines and partition surfaces of a line network.
 Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,

@@ -249,9 +249,10 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
 // since pieces go on past its concave edge's feet into the sheets of the faces it bounds; 14
 // and 6 since a continuation takes the side of the seam where its sheet's mesh lies: on i10o
 // two continuations now run elsewhere and end near a convex edge, their last point one radius
-// from it).
+// from it; s10o 15 since closed pieces go on across seams onto the generator that closed them,
+// which took its open border from 2.09 to 1.60 diagonals).
 TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
-  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 14}, {"i10o_simp.step", 6}};
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 15}, {"i10o_simp.step", 6}};
   for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
     const auto& net = c.run.network;
@@ -278,10 +279,12 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // a ratchet on their open border (diagonals) and crossing pairs while they are worked on (in
 // session 11: s10o 2.09 and 8, s14o 1.61 and 4, i10o 1.63 and 10; i10o then 0.41 and 2 once
 // its entering lines were met by streamlines, joined across its plate and carried on across
-// seams, and its carried lines' transitions closed).
+// seams, and its carried lines' transitions closed; then s10o 1.60 and 6, s14o 0.83 and 2,
+// i10o 0.10 and 1 once closed pieces went on across seams onto the generator closing them,
+// and pieces crossing a sheet towards each other became one line).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {2.1, 8}}, {"s14o_cube_corner_sub_sphere.step", {1.62, 4}}, {"i10o_simp.step", {0.45, 2}}};
+      {"s10o_cyl_cutsphere.step", {1.61, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.1, 1}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -290,6 +293,34 @@ TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
     EXPECT_LE(open, limit.first) << model;
     EXPECT_LE(p.crossings.size(), limit.second) << model;
   }
+}
+
+// A piece whose partition surface ends at its medial line is projected onto its sheet's other
+// generator too. When the network knows it (the pipeline's closer), the piece also goes on
+// across the seam it reaches into the sheets holding that generator, so the closing strip's
+// end does not stop inside the solid. On i10o this more than halves the open border.
+TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
+  const auto& c = network_run(test::model_path("hexme/i10o_simp.step"));
+  const auto& net = c.run.network;
+  const auto& mo = c.run.fields.medial.medial;
+  const auto& b = c.run.fields.medial.boundary;
+  ASSERT_FALSE(net.closed.empty());
+  int carried = 0;
+  for (const auto& [p, g] : net.closed) {
+    const auto& sl = net.streamlines[p];
+    EXPECT_TRUE(std::binary_search(sl.associated.begin(), sl.associated.end(), g)) << "piece " << p;
+    for (int ch : sl.children) {
+      const auto& assoc = net.streamlines[ch].associated;
+      carried += std::find(assoc.begin(), assoc.end(), g) != assoc.end();
+    }
+  }
+  EXPECT_GT(carried, 0);
+  EXPECT_GE(c.run.partition.closing_strips, static_cast<int>(net.closed.size()));
+  // The same network traced without the closer: closing strips only, nothing carried on.
+  const auto plain = network::trace_network(mo, c.run.fields.crossfield, c.run.fields.singularities, b, *c.exact);
+  EXPECT_TRUE(plain.closed.empty());
+  const auto part = partition::build_partition(mo, c.run.fields.singularities, plain, b, *c.exact);
+  EXPECT_GT(part.open.length, 2 * c.run.partition.open.length);
 }
 
 // Type-1 lines entering a surface (i10o: where the two carried lines along the rib's foot
