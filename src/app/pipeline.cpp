@@ -260,6 +260,7 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                     {"boundary_lines", run.partition.boundary_lines.size()},
                     {"max_boundary_gap", run.partition.max_boundary_gap},
                     {"missing_feet", run.partition.missing_feet},
+                    {"off_feet", run.partition.off_feet},
                     {"closing_strips", run.partition.closing_strips},
                     {"crossing_pairs", run.partition.crossings.size()},
                     {"faces", run.partition_faces.size()},

@@ -220,17 +220,26 @@ class Projector {
       : mo_(mo), net_(net), model_(model), exact_(exact), out_(out),
         tiny_(1e-14 * model.diagonal * model.diagonal) {}
 
-  /// The feet of `line` on `generator` into bl; returns the points that have one.
-  std::vector<Vec3> project(const std::vector<Vec3>& line, int generator, BoundaryLine& bl) {
+  /// The feet of `line` on `generator` into bl; returns the points that have one. With the
+  /// line's ball radii, a nearest point farther than twice the radius (Partition::off_feet) is
+  /// no touching vector's foot and is left out too.
+  std::vector<Vec3> project(const std::vector<Vec3>& line, int generator, BoundaryLine& bl,
+                            const std::vector<double>* radius = nullptr) {
     std::vector<Vec3> kept;
-    for (const Vec3& x : line) {
+    for (size_t k = 0; k < line.size(); ++k) {
+      const Vec3& x = line[k];
       const auto foot = network::closest_on_generator(mo_.generators[generator], model_, exact_, x);
       if (!foot) {
         ++out_.partition.missing_feet;
         continue;
       }
+      if (radius && (*foot - x).norm() > 2 * (*radius)[k] + mo_.spacing) {
+        ++out_.partition.off_feet;
+        continue;
+      }
       kept.push_back(x);
       bl.points.push_back(*foot);
+      bl.index.push_back(static_cast<int>(k));
     }
     return kept;
   }
@@ -266,7 +275,7 @@ void project_network(const network::Singularities& sing, const network::LineNetw
       bl.singularity = sl.singularity;
       bl.generator = g;
       bl.partition = sl.partition;
-      const auto kept = projector.project(sl.polyline, g, bl);
+      const auto kept = projector.project(sl.polyline, g, bl, &sl.radius);
       projector.record(std::move(bl), kept);
     }
   }
@@ -366,6 +375,7 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
     bl.generator = c.generator;
     bl.partition = sl.partition;
     bl.points = std::move(c.feet);
+    for (size_t k = 0; k < bl.points.size(); ++k) bl.index.push_back(static_cast<int>(k));
     projector.record(std::move(bl), sl.polyline);
     ++out.closing_strips;
   }

@@ -24,7 +24,8 @@ struct BoundaryLine {
   int singularity = -1;         ///< the singularity line projected, or the one the streamline comes from
   int generator = -1;           ///< index into MedialObject::generators
   int partition = -1;           ///< the partition surface it bounds
-  std::vector<Vec3> points;     ///< feet, one per point of the medial line
+  std::vector<Vec3> points;     ///< feet, of the medial line's points that have one
+  std::vector<int> index;       ///< per foot: the index of its point in the medial line
 };
 
 /// \brief A ruled piece of a partition surface: point i of `line` (a medial line) is joined to
@@ -49,6 +50,11 @@ struct Partition {
   /// max over boundary-line points of their distance to the solid's boundary / diagonal
   double max_boundary_gap = 0;
   int missing_feet = 0;                        ///< points of medial lines with no foot on their generator
+  /// Points of streamline pieces whose nearest point on a generator of theirs is farther than
+  /// twice the ball radius (plus a spacing): not a touching vector's foot (next to the
+  /// boundary, the nearest point of a curved face can jump to its far side). Left out of that
+  /// boundary line and strip, which would otherwise flap across the solid.
+  int off_feet = 0;
   /// Strips added to close a partition surface: a piece projected onto one of its sheet's two
   /// generators, whose medial line no other strip went on from, also projected onto the other
   /// (those the network closed itself, LineNetwork::closed, and those closed here).

@@ -184,11 +184,14 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
   const auto& mo = c.run.fields.medial.medial;
   EXPECT_LE(part.max_boundary_gap, 1e-3);
   EXPECT_EQ(part.missing_feet, 0);
+  EXPECT_EQ(part.off_feet, 0);
   for (const auto& bl : part.boundary_lines) {
     if (bl.streamline < 0) continue;
     const auto& s = net.streamlines[bl.streamline];
     ASSERT_EQ(bl.points.size(), s.polyline.size());
+    ASSERT_EQ(bl.index.size(), bl.points.size());
     for (size_t k = 0; k < bl.points.size(); ++k) {
+      EXPECT_EQ(bl.index[k], static_cast<int>(k));
       // The end on the boundary is extrapolated past the sheet's last ring of balls: there the
       // line and its boundary line meet up to a quarter of the spacing.
       if (k + 1 == bl.points.size() && s.end == LineEnd::Boundary) {
@@ -259,15 +262,19 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
     const auto& mo = c.run.fields.medial.medial;
     EXPECT_EQ(net.dangling, 0) << model;
     EXPECT_LE(c.run.partition.max_boundary_gap, 1e-3) << model;
-    int off = 0;
+    // The points left out of their boundary lines (their nearest point on the generator
+    // jumped far away) count as off too.
+    int off = c.run.partition.off_feet;
     for (const auto& bl : c.run.partition.boundary_lines) {
       if (bl.streamline < 0) continue;
       const auto& s = net.streamlines[bl.streamline];
+      ASSERT_EQ(bl.index.size(), bl.points.size());
       for (size_t k = 0; k < bl.points.size(); ++k) {
-        const double d = (bl.points[k] - s.polyline[k]).norm();
-        off += k + 1 == bl.points.size() && s.end == LineEnd::Boundary
+        const size_t i = bl.index[k];
+        const double d = (bl.points[k] - s.polyline[i]).norm();
+        off += i + 1 == s.polyline.size() && s.end == LineEnd::Boundary
                    ? d > 0.25 * mo.spacing
-                   : std::abs(d - s.radius[k]) > 0.02 * s.radius[k] + 0.1 * mo.spacing;
+                   : std::abs(d - s.radius[i]) > 0.02 * s.radius[i] + 0.1 * mo.spacing;
       }
     }
     std::cout << model << ": " << off << " boundary-line points off\n";
@@ -281,10 +288,11 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // its entering lines were met by streamlines, joined across its plate and carried on across
 // seams, and its carried lines' transitions closed; then s10o 1.60 and 6, s14o 0.83 and 2,
 // i10o 0.10 and 1 once closed pieces went on across seams onto the generator closing them,
-// and pieces crossing a sheet towards each other became one line).
+// and pieces crossing a sheet towards each other became one line; i10o's last crossing went
+// with the feet that jumped to the far side of its rib's curved face, Partition::off_feet).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {1.61, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.1, 1}}};
+      {"s10o_cyl_cutsphere.step", {1.61, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.1, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
