@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -223,12 +224,16 @@ class Projector {
   /// The feet of `line` on `generator` into bl; returns the points that have one. With the
   /// line's ball radii, a nearest point farther than twice the radius (Partition::off_feet) is
   /// no touching vector's foot and is left out too.
+  /// `seam`: feet to use instead at the line's first and last points (see seam_feet).
   std::vector<Vec3> project(const std::vector<Vec3>& line, int generator, BoundaryLine& bl,
-                            const std::vector<double>* radius = nullptr) {
+                            const std::vector<double>* radius = nullptr,
+                            const std::array<std::optional<Vec3>, 2>& seam = {}) {
     std::vector<Vec3> kept;
     for (size_t k = 0; k < line.size(); ++k) {
       const Vec3& x = line[k];
-      const auto foot = network::closest_on_generator(mo_.generators[generator], model_, exact_, x);
+      auto foot = network::closest_on_generator(mo_.generators[generator], model_, exact_, x);
+      if (k == 0 && seam[0]) foot = seam[0];
+      if (k + 1 == line.size() && k > 0 && seam[1]) foot = seam[1];
       if (!foot) {
         ++out_.partition.missing_feet;
         continue;
@@ -265,7 +270,52 @@ class Projector {
   double tiny_;
 };
 
-void project_network(const network::Singularities& sing, const network::LineNetwork& net, Projector& projector) {
+/// At a seam a piece and its continuation may run to different generators, one a face and the
+/// other a concave edge (or corner) bounding it, whose feet from the seam point nearly agree:
+/// the medial edge's sample lies a little off the true seam, where they would coincide. Their
+/// strips' end segments there then leave a thin wedge open. The foot on the face moves to the
+/// other's foot, which lies on the face's closure too, so that both end segments are one.
+/// Returns those feet: (piece, generator, 0 first point / 1 last point) → foot.
+std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, const network::LineNetwork& net,
+                                             const geometry::BoundaryModel& model,
+                                             const geometry::ExactGeometry& exact) {
+  std::map<std::array<int, 3>, Vec3> out;
+  auto foot = [&](int g, const Vec3& x) { return network::closest_on_generator(mo.generators[g], model, exact, x); };
+  const double on = 1e-9 * model.diagonal;
+  for (size_t i = 0; i < net.streamlines.size(); ++i) {
+    const auto& sl = net.streamlines[i];
+    if (sl.end != network::LineEnd::MedialEdge || sl.polyline.size() < 2) continue;
+    const Vec3 x = sl.polyline.back();
+    const double r = sl.radius.back();
+    for (int c : sl.children) {
+      const auto& ch = net.streamlines[c];
+      if (ch.polyline.size() < 2 || (ch.polyline.front() - x).norm() > on) continue;
+      for (int g : sl.associated) {
+        if (std::count(ch.associated.begin(), ch.associated.end(), g)) continue;
+        for (int g2 : ch.associated) {
+          if (std::count(sl.associated.begin(), sl.associated.end(), g2)) continue;
+          const auto fp = foot(g, x), fc = foot(g2, x);
+          if (!fp || !fc || (*fp - *fc).norm() >= 0.25 * r) continue;
+          // The one that lies on the other's generator too is where both go.
+          if (const auto back = foot(g, *fc); back && (*back - *fc).norm() <= on)
+            out[{static_cast<int>(i), g, 1}] = *fc;
+          else if (const auto fwd = foot(g2, *fp); fwd && (*fwd - *fp).norm() <= on)
+            out[{c, g2, 0}] = *fp;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+void project_network(const medial::MedialObject& mo, const network::Singularities& sing,
+                     const network::LineNetwork& net, const geometry::BoundaryModel& model,
+                     const geometry::ExactGeometry& exact, Projector& projector) {
+  const auto seams = seam_feet(mo, net, model, exact);
+  auto seam = [&](int piece, int g, int end) -> std::optional<Vec3> {
+    const auto it = seams.find({piece, g, end});
+    return it == seams.end() ? std::nullopt : std::optional<Vec3>(it->second);
+  };
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
@@ -275,7 +325,8 @@ void project_network(const network::Singularities& sing, const network::LineNetw
       bl.singularity = sl.singularity;
       bl.generator = g;
       bl.partition = sl.partition;
-      const auto kept = projector.project(sl.polyline, g, bl, &sl.radius);
+      const int id = static_cast<int>(i);
+      const auto kept = projector.project(sl.polyline, g, bl, &sl.radius, {seam(id, g, 0), seam(id, g, 1)});
       projector.record(std::move(bl), kept);
     }
   }
@@ -336,7 +387,7 @@ Projected projected_network(const medial::MedialObject& mo, const network::Singu
   out.partition.surfaces.resize(net.partitions);
   for (int i = 0; i < net.partitions; ++i) out.partition.surfaces[i].id = i;
   Projector projector(mo, net, model, exact, out);
-  project_network(sing, net, projector);
+  project_network(mo, sing, net, model, exact, projector);
   return out;
 }
 

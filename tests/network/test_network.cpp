@@ -289,10 +289,12 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // seams, and its carried lines' transitions closed; then s10o 1.60 and 6, s14o 0.83 and 2,
 // i10o 0.10 and 1 once closed pieces went on across seams onto the generator closing them,
 // and pieces crossing a sheet towards each other became one line; i10o's last crossing went
-// with the feet that jumped to the far side of its rib's curved face, Partition::off_feet).
+// with the feet that jumped to the far side of its rib's curved face, Partition::off_feet;
+// then s10o 1.00 and i10o 0.060 once a face's foot at a seam moved onto the concave edge's
+// foot next to it).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {1.61, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.1, 0}}};
+      {"s10o_cyl_cutsphere.step", {1.0, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.061, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -329,6 +331,56 @@ TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
   EXPECT_TRUE(plain.closed.empty());
   const auto part = partition::build_partition(mo, c.run.fields.singularities, plain, b, *c.exact);
   EXPECT_GT(part.open.length, 2 * c.run.partition.open.length);
+}
+
+// At a seam a piece and its continuation may run to a face and to a concave edge bounding it,
+// whose feet from the seam point nearly agree (the medial edge's sample lies a little off the
+// true seam). The face's foot then moves onto the edge's, so that the two strips' end segments
+// there are one and leave no wedge open: on s10o and i10o no such pair of feet stays apart.
+TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
+  for (const char* model : {"s10o_cyl_cutsphere.step", "i10o_simp.step"}) {
+    const auto& c = network_run(test::model_path(std::string("hexme/") + model));
+    const auto& net = c.run.network;
+    const auto& mo = c.run.fields.medial.medial;
+    const auto& b = c.run.fields.medial.boundary;
+    // Per piece: its boundary lines' first and last feet, by generator (its own generators:
+    // closing strips, decided later, are not matched at seams).
+    std::map<std::pair<int, int>, std::pair<Eigen::Vector3d, Eigen::Vector3d>> ends;
+    for (const auto& bl : c.run.partition.boundary_lines) {
+      if (bl.streamline < 0 || bl.points.empty()) continue;
+      const auto& sl = net.streamlines[bl.streamline];
+      if (bl.index.front() == 0 && bl.index.back() + 1 == static_cast<int>(sl.polyline.size()) &&
+          std::count(sl.associated.begin(), sl.associated.end(), bl.generator))
+        ends[{bl.streamline, bl.generator}] = {bl.points.front(), bl.points.back()};
+    }
+    // Per (piece, generator) at a seam: the continuations' first feet on generators only they
+    // run to, within a quarter radius and lying on the piece's generator too. The piece's
+    // foot must be one of them (with several continuations it can only go to one).
+    int merged = 0, apart = 0;
+    const double same = 1e-6 * b.diagonal;
+    for (const auto& [key, fp] : ends) {
+      const auto& sl = net.streamlines[key.first];
+      if (sl.end != LineEnd::MedialEdge) continue;
+      std::vector<Eigen::Vector3d> near;
+      for (int ch : sl.children)
+        for (const auto& [key2, fc] : ends) {
+          if (key2.first != ch) continue;
+          const auto& assoc = net.streamlines[ch].associated;
+          if (std::count(assoc.begin(), assoc.end(), key.second) ||
+              std::count(sl.associated.begin(), sl.associated.end(), key2.second))
+            continue;
+          if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
+          const auto back = network::closest_on_generator(mo.generators[key.second], b, *c.exact, fc.first);
+          if (back && (*back - fc.first).norm() <= same) near.push_back(fc.first);
+        }
+      if (near.empty()) continue;
+      const bool one = std::any_of(near.begin(), near.end(), [&](const auto& f) { return (f - fp.second).norm() <= same; });
+      merged += one;
+      apart += !one;
+    }
+    EXPECT_GT(merged, 0) << model;
+    EXPECT_EQ(apart, 0) << model;
+  }
 }
 
 // Type-1 lines entering a surface (i10o: where the two carried lines along the rib's foot
