@@ -12,22 +12,27 @@ std::vector<std::int64_t> append_polyline(Grid& g, const std::vector<Eigen::Vect
 
 Grid network_grid(const network::Singularities& sing, const network::LineNetwork& net) {
   Grid g;
-  for (const char* name : {"kind", "type", "sign", "surface_id", "end", "partition"}) g.cell_data.push_back({name, 1, {}, true});
+  for (const char* name : {"kind", "type", "sign", "surface_id", "end", "partition", "piece", "parent", "line"})
+    g.cell_data.push_back({name, 1, {}, true});
   auto data = [&](std::initializer_list<double> v) {
     int k = 0;
     for (double x : v) g.cell_data[k++].values.push_back(x);
   };
-  for (const auto& l : sing.lines) {
+  for (size_t i = 0; i < sing.lines.size(); ++i) {
+    const auto& l = sing.lines[i];
     if (l.polyline.size() < 2) continue;
     g.add_cell(VtkCell::PolyLine, append_polyline(g, l.polyline));
-    data({0, static_cast<double>(l.type), l.positive() ? 1.0 : -1.0, static_cast<double>(l.surface.value), -1, -1});
+    data({0, static_cast<double>(l.type), l.positive() ? 1.0 : -1.0, static_cast<double>(l.surface.value), -1, -1, -1, -1,
+          static_cast<double>(i)});
   }
-  for (const auto& s : net.streamlines) {
+  for (size_t i = 0; i < net.streamlines.size(); ++i) {
+    const auto& s = net.streamlines[i];
     if (s.polyline.size() < 2) continue;
     const bool positive = s.singularity >= 0 && sing.lines[s.singularity].positive();
     g.add_cell(VtkCell::PolyLine, append_polyline(g, s.polyline));
     data({1, 0, positive ? 1.0 : -1.0, static_cast<double>(s.surface.value), static_cast<double>(s.end),
-          static_cast<double>(s.partition)});
+          static_cast<double>(s.partition), static_cast<double>(i), static_cast<double>(s.parent),
+          static_cast<double>(s.singularity)});
   }
   return g;
 }
