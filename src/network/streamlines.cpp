@@ -350,6 +350,21 @@ class Tracer {
     }
   }
 
+  /// Where a streamline seeded at x (a medial vertex, or a point of a medial edge) along d starts:
+  /// a little way in, since at x itself the triangle holding it is ambiguous and a re-meshed
+  /// sheet's corner may be a sliver there. The first of a few trial points from which a walk
+  /// of two edges along d stays on the surface, with that walk.
+  static std::pair<SurfacePoint, Walk> step_in(const SurfaceMesh& m, const Vec3& x, const Vec3& d) {
+    SurfacePoint q;
+    Walk probe;
+    for (double k : {0.5, 1.0, 2.0, 3.0}) {
+      q = closest_point(m, x + k * m.mean_edge * d);
+      probe = walk(m, q, d, 2 * m.mean_edge);
+      if (!probe.border) break;
+    }
+    return {q, probe};
+  }
+
   /// Type-1 carried by a medial edge: at each end that is a medial vertex, one streamline per
   /// touching generator of the line, on a surface at the vertex holding that generator, in the
   /// plane through the line and the touching vector (the partition surface towards it).
@@ -419,15 +434,7 @@ class Tracer {
           d.normalize();
           if (d.dot(tau + tk) < 0) d = -d;
           if (std::abs(d.dot(tau)) > 0.95) continue;  // along the line itself
-          // Start a little way in: at the vertex itself the triangle holding it is ambiguous,
-          // and a re-meshed sheet's corner may be a sliver there.
-          SurfacePoint q;
-          Walk probe;
-          for (double k : {0.5, 1.0, 2.0, 3.0}) {
-            q = closest_point(m, vpos + k * m.mean_edge * d);
-            probe = walk(m, q, d, 2 * m.mean_edge);
-            if (!probe.border) break;
-          }
+          const auto [q, probe] = step_in(m, vpos, d);
           if (probe.border && probe.length < m.mean_edge) continue;  // the plane leaves the surface at once
           const double score = probe.length / (2 * m.mean_edge) + d.dot(tau + tk);
           if (score > best_score) best_score = score, chosen = {-1, q, d}, chosen_s = s, chosen_n = nk.normalized();
@@ -526,13 +533,7 @@ class Tracer {
         if (d.norm() < 1e-6) continue;
         d.normalize();
         const SurfaceMesh& m = mesh(s);
-        SurfacePoint q;
-        Walk probe;
-        for (double k : {0.5, 1.0, 2.0, 3.0}) {
-          q = closest_point(m, end + k * m.mean_edge * d);
-          probe = walk(m, q, d, 2 * m.mean_edge);
-          if (!probe.border) break;
-        }
+        const auto [q, probe] = step_in(m, end, d);
         if (q.triangle < 0 || (probe.border && probe.length < m.mean_edge)) continue;
         const int id = new_piece(l, -1, s);
         auto& piece = net_.streamlines[id];
@@ -875,8 +876,8 @@ class Tracer {
     const MedialSurfaceId s = net_.streamlines[piece].surface;
     const SurfaceMesh& m = mesh(s);
     const double r = radius_at(m, p);
-    const bool again = only_generator >= 0;  // carried on once more, onto that generator only
-    if (again && r < params_.boundary_radius * mo_.spacing) return;
+    const bool once_more = only_generator >= 0;  // carried on once more, onto that generator only
+    if (once_more && r < params_.boundary_radius * mo_.spacing) return;
     if (r < params_.boundary_radius * mo_.spacing) {
       end_on_boundary(piece, dir);
       return;
@@ -900,7 +901,7 @@ class Tracer {
     if (best_e.valid() && best_d <= seam_distance) {
       next = mo_.edges[best_e.index()].surfaces;
       add_sheets_past_concave_feet(mo_.edges[best_e.index()].generators, best_x, r, next);
-    } else if (again) {
+    } else if (once_more) {
       return;
     } else if (r < params_.boundary_band * mo_.spacing) {
       // The surface's mesh stops short of the boundary (its last ring of balls is still a
@@ -925,7 +926,7 @@ class Tracer {
     }
     // A continuation that cannot get into its surface (it meets the border at once) stops
     // here rather than bouncing between the surfaces at a junction.
-    if (!again && net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
+    if (!once_more && net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
       net_.streamlines[piece].end = LineEnd::Open;
       net_.streamlines[piece].why = "stuck at a seam (its continuation met the border at once)";
       return;
@@ -935,17 +936,17 @@ class Tracer {
     // The piece and its continuations meet exactly on the seam, so that their partition
     // strips share their end lines (a gap there leaves the cut open).
     const double seam_r = exact_.distance_to_boundary_fast(best_x);
-    if (again) {
+    if (once_more) {
       best_x = p.x;  // the piece's end, on the seam already
     } else if ((best_x - p.x).norm() > 0) {
       push_point_raw(piece, best_x, seam_r);
     }
-    const std::vector<int> assoc = again ? std::vector<int>{only_generator} : net_.streamlines[piece].associated;
+    const std::vector<int> assoc = once_more ? std::vector<int>{only_generator} : net_.streamlines[piece].associated;
     std::set<MedialSurfaceId> taken;
     for (int c : net_.streamlines[piece].children) taken.insert(net_.streamlines[c].surface);
     int joined_to = -1;
     for (MedialSurfaceId s2 : next) {
-      if (s2 == s || (again && taken.count(s2))) continue;
+      if (s2 == s || (once_more && taken.count(s2))) continue;
       const std::vector<int> shared = shared_generators(s2, assoc, best_x, r);
       if (shared.empty()) continue;
       if (!has_field(s2)) {
@@ -962,8 +963,10 @@ class Tracer {
       const SurfacePoint p2 = closest_point(m2, best_x);
       if (p2.triangle < 0 || (p2.x - best_x).norm() > seam_distance) continue;
       // Crossing where a piece already crossed into s2 (a trace looping around a junction, or
-      // two reaching the same seam point) joins that piece instead of tracing it again.
-      const double near = std::max(params_.join_distance * r, m2.mean_edge);
+      // two reaching the same seam point) joins that piece instead of tracing it again. Carried
+      // on once more, only at the same point: another piece that entered a little way along
+      // the seam has its own end segments there, not this one's.
+      const double near = once_more ? m2.mean_edge : std::max(params_.join_distance * r, m2.mean_edge);
       int again = -1;
       for (const auto& [x0, q] : crossings_[s2.value])
         if ((x0 - p2.x).norm() < near) again = q;
@@ -1036,7 +1039,7 @@ class Tracer {
       push_point(id, in);
       queue_.push_back({id, in, go});
     }
-    if (!again && net_.streamlines[piece].children.empty()) {
+    if (!once_more && net_.streamlines[piece].children.empty()) {
       if (joined_to >= 0) {
         // Joined where the other piece entered: the line jumps onto it there.
         const auto& other = net_.streamlines[joined_to];

@@ -291,10 +291,11 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // and pieces crossing a sheet towards each other became one line; i10o's last crossing went
 // with the feet that jumped to the far side of its rib's curved face, Partition::off_feet;
 // then s10o 1.00 and i10o 0.060 once a face's foot at a seam moved onto the concave edge's
-// foot next to it).
+// foot next to it; i10o 0.022 once a closed piece carried on across a seam stopped joining a
+// piece that entered the next sheet 2.7 units along the seam).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {1.0, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.061, 0}}};
+      {"s10o_cyl_cutsphere.step", {1.0, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.023, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
