@@ -319,6 +319,18 @@ class Tracer {
     }
   }
 
+  /// The last Type-1 line with an end at x (within 1e-6 spacings): one entering a surface, or
+  /// (entering false) one carried by a medial edge.
+  const SingularityLine* type1_ending_at(const Vec3& x, bool entering) const {
+    const double tol = 1e-6 * mo_.spacing;
+    const SingularityLine* found = nullptr;
+    for (const auto& o : sing_.lines)
+      if (o.type == SingularityType::Type1 && o.surface.valid() == entering && !o.polyline.empty() &&
+          ((o.polyline.front() - x).norm() <= tol || (o.polyline.back() - x).norm() <= tol))
+        found = &o;
+    return found;
+  }
+
   /// Type-1 entering a surface: it is projected onto both of the surface's generators (paper
   /// §6: the boundary entities of the medial surface it lies on), one partition surface each.
   /// Where the carried line it comes from stops, those strips go on from that line's own.
@@ -332,11 +344,7 @@ class Tracer {
       if (g >= 0) net_.line_partitions[l].emplace_back(g, net_.partitions++);
     if (line.polyline.size() < 2 || !has_field(line.surface)) return;
     const Vec3 end = line.polyline.back();
-    const double tol = 1e-6 * mo_.spacing;
-    for (const auto& o : sing_.lines)
-      if (o.type == SingularityType::Type1 && !o.surface.valid() && !o.polyline.empty() &&
-          ((o.polyline.front() - end).norm() <= tol || (o.polyline.back() - end).norm() <= tol))
-        return;
+    if (type1_ending_at(end, false)) return;
     const SurfaceMesh& m = mesh(line.surface);
     const SurfacePoint p = closest_point(m, end);
     if (p.triangle < 0 || radius_at(m, p) < params_.boundary_radius * mo_.spacing) return;
@@ -506,11 +514,7 @@ class Tracer {
   void seed_transition(int l, const std::vector<std::pair<int, int>>& parts, const Vec3& end, const Vec3& inner) {
     const auto& e = mo_.edges[sing_.lines[l].edge.index()];
     const double tol = 1e-6 * mo_.spacing;
-    const SingularityLine* entering = nullptr;
-    for (const auto& o : sing_.lines)
-      if (o.type == SingularityType::Type1 && o.surface.valid() && !o.polyline.empty() &&
-          ((o.polyline.front() - end).norm() <= tol || (o.polyline.back() - end).norm() <= tol))
-        entering = &o;
+    const SingularityLine* entering = type1_ending_at(end, true);
     if (!entering) return;
     const auto into = generators(entering->surface);
     const Vec3 tau = (end - inner).normalized();
