@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -907,21 +908,39 @@ class Tracer {
       add_sheets_past_concave_feet(mo_.edges[best_e.index()].generators, best_x, r, next);
     } else if (once_more) {
       return;
-    } else if (r < params_.boundary_band * mo_.spacing) {
-      // The surface's mesh stops short of the boundary (its last ring of balls is still a
-      // little away from the convex edge).
-      end_on_boundary(piece, dir);
-      return;
     } else {
-      // A seam the medial stage did not keep as a medial edge: the surfaces that come this
-      // close here.
+      // Near the boundary the surface's mesh stops short of it (its last ring of balls is
+      // still a little away from the convex edge): the piece ends there, unless its radius
+      // does not fall, or going on to zero radius would not reach where its two generators
+      // meet (their feet there farther apart than the ball is large), and another surface
+      // comes this close. That is a seam the medial stage did not keep as a medial edge, where
+      // the nearest entity changes along one smooth sheet: i10o's plate, where the face
+      // y = 0 ends at the half-disc's cylinder, or the top face z = 0 at its concave edge
+      // under the rib.
+      const bool near_boundary = r < params_.boundary_band * mo_.spacing;
+      if (near_boundary) {
+        const auto end = boundary_end(piece, dir);
+        if (end && end->feet_gap <= std::max(mo_.spacing, r)) {
+          end_on_boundary(piece, dir);
+          return;
+        }
+      }
       for (size_t k = 0; k < mo_.surfaces.size(); ++k) {
         const MedialSurfaceId s2(static_cast<int>(k));
         if (s2 == s || !has_field(s2)) continue;
         const SurfacePoint q = closest_point(mesh(s2), p.x);
-        if (q.triangle >= 0 && (q.x - p.x).norm() <= seam_distance) next.push_back(s2);
+        if (q.triangle < 0 || (q.x - p.x).norm() > seam_distance) continue;
+        // Near the boundary, where the sheets meeting there all come close, only the one the
+        // surface goes on smoothly into.
+        if (near_boundary && p.triangle >= 0 && std::abs(m.normal[p.triangle].dot(mesh(s2).normal[q.triangle])) < 0.85)
+          continue;
+        next.push_back(s2);
       }
       best_x = p.x;
+      if (next.empty() && near_boundary) {
+        end_on_boundary(piece, dir);
+        return;
+      }
       if (next.empty()) {
         net_.streamlines[piece].end = LineEnd::Open;
         net_.streamlines[piece].why = "a border away from every seam, far from the boundary";
@@ -1105,26 +1124,43 @@ class Tracer {
   /// the rate at which the radius falls along the trace), then put on the boundary where
   /// the feet on the surface's two generators meet there (a convex edge).
   void end_on_boundary(int piece, const Vec3& dir) {
-    auto& sl = net_.streamlines[piece];
-    sl.end = LineEnd::Boundary;
+    net_.streamlines[piece].end = LineEnd::Boundary;
+    const auto end = boundary_end(piece, dir);
+    if (!end) return;
+    Vec3 x = end->x;
+    if (end->feet_gap < 0.5 * mo_.spacing) x = end->feet_mid;
+    push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
+  }
+
+  /// Where the piece would reach the boundary going on along dir: its last stretch
+  /// extrapolated to zero radius (from the rate at which the radius falls along the trace),
+  /// with the distance between the feet of that point on the surface's two generators (small
+  /// on a convex edge; infinite when either is unknown). None when the radius does not fall.
+  struct BoundaryEnd {
+    Vec3 x, feet_mid;
+    double feet_gap = std::numeric_limits<double>::infinity();
+  };
+  std::optional<BoundaryEnd> boundary_end(int piece, const Vec3& dir) const {
+    const auto& sl = net_.streamlines[piece];
     const size_t n = sl.polyline.size();
-    if (n < 2) return;
+    if (n < 2) return std::nullopt;
     double run = 0;
     size_t k = n - 1;
     while (k > 0 && run < 2 * mo_.spacing) run += (sl.polyline[k] - sl.polyline[k - 1]).norm(), --k;
-    if (!(run > 0)) return;
+    if (!(run > 0)) return std::nullopt;
     const double rate = (sl.radius[k] - sl.radius[n - 1]) / run;
     const double r = sl.radius[n - 1];
-    if (!(rate > 0.05) || !(r > 0)) return;
+    if (!(rate > 0.05) || !(r > 0)) return std::nullopt;
     const double ext = std::min(r / rate, 3 * mo_.spacing);
-    Vec3 x = sl.polyline[n - 1] + ext * dir.normalized();
+    BoundaryEnd end;
+    end.x = end.feet_mid = sl.polyline[n - 1] + ext * dir.normalized();
     const auto gens = generators(sl.surface);
     if (gens[0] >= 0 && gens[1] >= 0) {
-      const auto f0 = closest_on_generator(mo_.generators[gens[0]], model_, exact_, x);
-      const auto f1 = closest_on_generator(mo_.generators[gens[1]], model_, exact_, x);
-      if (f0 && f1 && (*f0 - *f1).norm() < 0.5 * mo_.spacing) x = 0.5 * (*f0 + *f1);
+      const auto f0 = closest_on_generator(mo_.generators[gens[0]], model_, exact_, end.x);
+      const auto f1 = closest_on_generator(mo_.generators[gens[1]], model_, exact_, end.x);
+      if (f0 && f1) end.feet_gap = (*f0 - *f1).norm(), end.feet_mid = 0.5 * (*f0 + *f1);
     }
-    push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
+    return end;
   }
 
   void push_point_raw(int piece, const Vec3& x, double r) {

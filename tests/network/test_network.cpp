@@ -292,10 +292,11 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // with the feet that jumped to the far side of its rib's curved face, Partition::off_feet;
 // then s10o 1.00 and i10o 0.060 once a face's foot at a seam moved onto the concave edge's
 // foot next to it; i10o 0.022 once a closed piece carried on across a seam stopped joining a
-// piece that entered the next sheet 2.7 units along the seam).
+// piece that entered the next sheet 2.7 units along the seam; i10o 0.004 once pieces crossed
+// the seams where one smooth sheet changes generator without a medial edge).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {1.0, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.023, 0}}};
+      {"s10o_cyl_cutsphere.step", {1.0, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.004, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -304,6 +305,34 @@ TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
     EXPECT_LE(open, limit.first) << model;
     EXPECT_LE(p.crossings.size(), limit.second) << model;
   }
+}
+
+// A sheet may go on smoothly into another one where the nearest boundary entity changes: on
+// i10o's plate the face y = 0 ends where the half-disc's cylinder takes over, and the top face
+// z = 0 ends at its concave edge under the rib. The medial stage keeps no medial edge there,
+// and the sheets' balls are small (the plate is 8 thick): a piece reaching such a border is
+// not at the boundary, it goes on into the sheet continuing its own. Every piece that ends on
+// the boundary ends at it.
+TEST(NetworkSeams, SmoothSheetsMeetingWithoutAMedialEdgeAreCrossed) {
+  const auto& c = network_run(test::model_path("hexme/i10o_simp.step"));
+  const auto& net = c.run.network;
+  const auto& mo = c.run.fields.medial.medial;
+  int across = 0;
+  for (size_t i = 0; i < net.streamlines.size(); ++i) {
+    const auto& sl = net.streamlines[i];
+    if (sl.end == LineEnd::Boundary) {
+      EXPECT_LT(c.exact->distance_to_boundary_fast(sl.polyline.back()), 0.5 * mo.spacing)
+          << "piece " << i << " ends at " << sl.polyline.back().transpose();
+    }
+    if (sl.end != LineEnd::MedialEdge || sl.end_target >= 0) continue;
+    // Continued where no medial edge is (end_target −1), from a ball near the boundary.
+    for (int ch : sl.children) {
+      const auto& child = net.streamlines[ch];
+      EXPECT_NE(child.surface, sl.surface);
+      across += !child.polyline.empty() && sl.radius.back() < 3 * mo.spacing;
+    }
+  }
+  EXPECT_GE(across, 2);
 }
 
 // A piece whose partition surface ends at its medial line is projected onto its sheet's other
