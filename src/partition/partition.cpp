@@ -308,6 +308,19 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
   return out;
 }
 
+/// The piece tracing the same medial line as `piece` the other way (each ending on the other,
+/// on one surface, the one's points the other's reversed: a piece the network let take the
+/// line of one that ended on it before it was traced), or -1.
+int retraced_twin(const network::LineNetwork& net, int piece) {
+  const auto& a = net.streamlines[piece];
+  if (a.end != network::LineEnd::Streamline || a.end_target < 0) return -1;
+  const auto& b = net.streamlines[a.end_target];
+  if (b.end != network::LineEnd::Streamline || b.end_target != piece || b.surface != a.surface ||
+      a.polyline.size() != b.polyline.size() || a.polyline.size() < 2)
+    return -1;
+  return a.polyline.front() == b.polyline.back() && a.polyline.back() == b.polyline.front() ? a.end_target : -1;
+}
+
 void project_network(const medial::MedialObject& mo, const network::Singularities& sing,
                      const network::LineNetwork& net, const geometry::BoundaryModel& model,
                      const geometry::ExactGeometry& exact, Projector& projector) {
@@ -319,7 +332,14 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
+    const int twin = retraced_twin(net, static_cast<int>(i));
     for (int g : sl.associated) {
+      // Of two pieces on one medial line, the later one's strips onto the generators the
+      // earlier one has would lie on the earlier one's: two partition faces in one place.
+      if (twin >= 0 && twin < static_cast<int>(i)) {
+        const auto& ta = net.streamlines[twin].associated;
+        if (std::count(ta.begin(), ta.end(), g)) continue;
+      }
       BoundaryLine bl;
       bl.streamline = static_cast<int>(i);
       bl.singularity = sl.singularity;

@@ -68,6 +68,34 @@ Eigen::Vector3d singular_point(const network::SingularityLine& l) {
   return l.type == network::SingularityType::Type2 && l.polyline.size() == 3 ? l.polyline[1] : l.polyline.front();
 }
 
+/// Pairs of strips lying in one place: most of one's medial points and feet within `tol` of
+/// the other's (two pieces tracing one medial line, both projected onto one generator). The
+/// splitter would get two faces there, and the regions between them slivers. Each pair as
+/// "partition a / partition b at x".
+std::vector<std::string> coincident_strips(const partition::Partition& part, double tol) {
+  std::vector<std::pair<int, const partition::Strip*>> strips;
+  for (const auto& ps : part.surfaces)
+    for (const auto& st : ps.strips)
+      if (st.line.size() >= 4) strips.emplace_back(ps.id, &st);
+  auto near_all = [&](const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+    size_t hits = 0;
+    for (const auto& x : a)
+      hits += std::any_of(b.begin(), b.end(), [&](const auto& y) { return (x - y).norm() < tol; });
+    return hits >= 0.8 * a.size();
+  };
+  std::vector<std::string> out;
+  for (size_t i = 0; i < strips.size(); ++i)
+    for (size_t j = i + 1; j < strips.size(); ++j) {
+      const auto& a = *strips[i].second;
+      const auto& b = *strips[j].second;
+      if (!near_all(a.line, b.line) || !near_all(a.feet, b.feet)) continue;
+      std::ostringstream os;
+      os << "partition " << strips[i].first << " / " << strips[j].first << " at " << a.line.front().transpose();
+      out.push_back(os.str());
+    }
+  return out;
+}
+
 }  // namespace
 
 class NetworkOnEveryModel : public ::testing::TestWithParam<std::string> {};
@@ -204,6 +232,8 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
   }
   // The same strips as OpenCASCADE ruled faces: all valid, the same area as the meshes (up to
   // chords against smooth curves through the same points, and twisted quads split in two).
+  for (const auto& pair : coincident_strips(part, 1e-4 * c.run.fields.medial.boundary.diagonal))
+    ADD_FAILURE() << "two strips in one place: " << pair;
   const auto& faces = c.run.partition_faces;
   EXPECT_EQ(faces.invalid(), 0);
   double mesh_area = 0;
@@ -293,10 +323,13 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // then s10o 1.00 and i10o 0.060 once a face's foot at a seam moved onto the concave edge's
 // foot next to it; i10o 0.022 once a closed piece carried on across a seam stopped joining a
 // piece that entered the next sheet 2.7 units along the seam; i10o 0.004 once pieces crossed
-// the seams where one smooth sheet changes generator without a medial edge).
+// the seams where one smooth sheet changes generator without a medial edge; then s10o 0.86
+// and 4, s14o 1 crossing, i10o 0.088 once two pieces on one medial line stopped both being
+// projected onto the same generators: i10o's 0.004 had counted two strips in one place as
+// closing each other's ends).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {1.0, 6}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 2}}, {"i10o_simp.step", {0.004, 0}}};
+      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 1}}, {"i10o_simp.step", {0.088, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -304,6 +337,13 @@ TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
     std::cout << model << ": open " << open << " diagonals, " << p.crossings.size() << " crossing pairs\n";
     EXPECT_LE(open, limit.first) << model;
     EXPECT_LE(p.crossings.size(), limit.second) << model;
+    // Two pieces tracing one medial line towards each other (i10o's rib top) give it one strip
+    // per generator, not two in one place (which had also hidden open border: each covered
+    // the other's end segments). s10o's two: a line going round the cylinder's axis comes
+    // back along its own first piece on the next sheet.
+    const auto twice = coincident_strips(p, 1e-4 * run.fields.medial.boundary.diagonal);
+    for (const auto& pair : twice) std::cout << "  two strips in one place: " << pair << "\n";
+    EXPECT_LE(twice.size(), model == "s10o_cyl_cutsphere.step" ? 2u : 0u) << model;
   }
 }
 
