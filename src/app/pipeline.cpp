@@ -188,7 +188,8 @@ FieldsRun run_fields(MedialRun medial, const FieldsOptions& options, const Conte
                         {"type2", sg.type2},
                         {"unused_points", sg.unused_points.size()},
                         {"merged_triangles", sg.merged_triangles},
-                        {"corner_points", sg.corner_points}};
+                        {"corner_points", sg.corner_points},
+                        {"border_points", sg.border_points}};
   return run;
 }
 

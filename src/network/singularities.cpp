@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -103,6 +104,23 @@ void join_retraced_entering_lines(Singularities& out, double tol) {
   }
   out.lines.resize(kept);
 }
+
+/// Distance from x to the nearest medial edge (infinite if there is none). Any edge, not only
+/// those a surface lists: sheets meet only along medial edges, so one this close to a point of
+/// a sheet runs along that sheet's border.
+double distance_to_edges(const medial::MedialObject& mo, const Vec3& x) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& e : mo.edges) {
+    const auto& pl = e.polyline;
+    for (size_t i = 0; i + 1 < pl.size(); ++i) {
+      const Vec3 a = mo.points[pl[i]].position, ab = mo.points[pl[i + 1]].position - a;
+      const double t = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - x).norm());
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 int frame_turning_index(const medial::MedialPoint& p, const std::vector<std::vector<Vec3>>& directions,
@@ -228,6 +246,10 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
         extent = std::max(extent, (centroid(u) - mean).norm());
       }
       const Vec3 c = centroid(t);
+      if (distance_to_edges(mo, c) < params.border_distance * mo.spacing) {
+        ++out.border_points;
+        continue;
+      }
       const auto fa = foot_on_generator(mo.generators[s.generators[0]], exact, c);
       const auto fb = foot_on_generator(mo.generators[s.generators[1]], exact, c);
       SingularityLine line;

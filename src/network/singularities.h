@@ -37,6 +37,10 @@ struct SingularityParams {
   double trace_step = 0.5;
   /// Stop a trace after this length, relative to the bounding-box diagonal.
   double max_trace_length = 2.0;
+  /// A singular point closer than this (× the medial spacing) to a medial edge lies on its
+  /// surface's border, within the first ring of its triangles: dropped
+  /// (`Singularities::border_points`).
+  double border_distance = 0.5;
 };
 
 struct Singularities {
@@ -51,6 +55,11 @@ struct Singularities {
   /// Singular regions dropped as a surface's corner: one of their triangles has a corner at a
   /// medial vertex of the surface, where the frame is that of a (nearly) singular cross-section.
   int corner_points = 0;
+  /// Singular regions dropped as on a surface's border: their point is closer than
+  /// SingularityParams::border_distance to a medial edge. The field there is
+  /// that of the border's frames, as at a corner; a singularity the solid needs there is a
+  /// Type-1 line of that edge, found from its touching vectors.
+  int border_points = 0;
 };
 
 /// \brief How the frames of one medial point turn about a line of direction `tangent` (paper

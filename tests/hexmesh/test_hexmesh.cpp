@@ -128,9 +128,10 @@ INSTANTIATE_TEST_SUITE_P(Run, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()
 TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   const std::vector<std::pair<std::string, std::string>> gaps = {
       {test::model_path("hexme/s04o_tetrahedron.step"), "decompose: region 0 is not a block"},
-      // Its partition surfaces close (no open border) but cross each other: the split, which
-      // took 40 s to leave two invalid regions, is not tried.
-      {test::model_path("hexme/s05o_cube_sphere.step"), "decompose: partition surfaces"}};
+      // No partition surface since its three singular points on sheet borders were dropped
+      // (they crossed each other): the cut along the dome's concave circle leaves the cube with
+      // a hole in its top face and the dome, neither a block.
+      {test::model_path("hexme/s05o_cube_sphere.step"), "decompose: region 0 is not a block"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input, false);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;

@@ -679,6 +679,30 @@ TEST(NetworkPaperCases, PartitionSurfacesDoNotCross) {
   }
 }
 
+// s05o, a cube with a dome on its face y = 1, is symmetric under quarter turns about the
+// dome's axis. Its cross fields had three positive points, each within half a spacing of the
+// medial edge running from the centre to one of the top corners (the fourth corner had none):
+// points of the sheet's first ring of triangles, where the field is that of the border's
+// frames. Their streamlines ran into the edge at once and their partition surfaces crossed
+// (4 pairs). They are dropped as border points: what is left is symmetric, and no partition
+// surface crosses another.
+TEST(NetworkSingularities, PointsOnASheetBorderAreDropped) {
+  const auto& c = network_run(test::model_path("hexme/s05o_cube_sphere.step"));
+  const auto& sing = c.run.fields.singularities;
+  const auto& mo = c.run.fields.medial.medial;
+  EXPECT_GT(sing.border_points, 0);
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& l : sing.lines)
+    if (l.type == network::SingularityType::Type2) points.push_back(singular_point(l));
+  for (const auto& p : points) {
+    const Eigen::Vector3d turned(-p.z(), p.y(), p.x());  // a quarter turn about the y axis
+    const bool has_image = std::any_of(points.begin(), points.end(), [&](const auto& q) { return (q - turned).norm() < 2 * mo.spacing; });
+    EXPECT_TRUE(has_image) << "no singular point a quarter turn from " << p.transpose();
+  }
+  EXPECT_TRUE(c.run.partition.crossings.empty()) << c.run.partition.crossings.size() << " pairs";
+  EXPECT_EQ(c.run.partition.open.length, 0);
+}
+
 // The open-border measure: a strip whose medial line is in the air is open along it; a second
 // strip from the same line to the other side closes that line; their end segments are open
 // unless they lie on the boundary (here the box's side faces).
@@ -730,11 +754,6 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
       EXPECT_EQ(network_run(in).run.partition.closing_strips, 0) << in;
     }
   }
-  // On s05o (a cube with a dome) three pieces had their partition surface end at their medial
-  // line (0.36 diagonals of open border); their closing strips close it.
-  const auto& s05o = network_run(test::model_path("hexme/s05o_cube_sphere.step")).run.partition;
-  EXPECT_GT(s05o.closing_strips, 0);
-  EXPECT_EQ(s05o.open.length, 0);
   // The flip prism: its positive Type-1 line runs up the axis, then enters the sheet of the
   // corner whose angle opens past 45° and runs to that corner edge. The line's strips towards
   // the two faces of that sheet go on along the entering line's; the one towards the third
