@@ -527,7 +527,10 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
     const int n = analytic_extrema(q, gp, ext);
     std::array<std::pair<double, int>, 4> order;  // nearest extrema first, as below
     for (int k = 0; k < n; ++k) order[k] = {ext[k].distance, k};
-    std::sort(order.begin(), order.begin() + n);
+    // At most 4: insertion sort (the pairs are all distinct, so any sort gives this order;
+    // std::sort here made GCC 12 warn of an out-of-bounds read on a path dead for n <= 4).
+    for (int k = 1; k < n; ++k)
+      for (int j = k; j > 0 && order[j] < order[j - 1]; --j) std::swap(order[j], order[j - 1]);
     for (int k = 0; k < n; ++k) consider(ext[order[k].second].u, ext[order[k].second].v, order[k].first);
   } else {
     q.projector->Perform(gp);
