@@ -306,6 +306,7 @@ nlohmann::json blocks_report(const decompose::Decomposition& d) {
           {"cut_planes", d.cut_planes},
           {"hole_cuts", d.hole_cuts},
           {"internal_faces", d.internal_faces},
+          {"internal_surfaces", d.internal_surfaces},
           {"slivers", d.slivers},
           {"invalid", d.invalid_blocks},
           {"volume_error", d.volume_error},

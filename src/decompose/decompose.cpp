@@ -44,6 +44,8 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <set>
+#include <string>
 
 #include "core/error.h"
 #include "decompose/block_topology.h"
@@ -210,8 +212,9 @@ std::vector<TopoDS_Face> concave_planes(const TopoDS_Shape& solid, const geometr
   return out;
 }
 
-/// Rebuilds `solid` without the faces marked INTERNAL (a cut that ended inside it); counts them.
-TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, int& dropped) {
+/// Rebuilds `solid` without the faces marked INTERNAL (a cut that ended inside it); appends
+/// them to `dropped`.
+TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, std::vector<TopoDS_Shape>& dropped) {
   bool any = false;
   for (TopExp_Explorer f(solid, TopAbs_FACE); f.More(); f.Next()) any |= f.Current().Orientation() == TopAbs_INTERNAL;
   if (!any) return solid;
@@ -224,7 +227,7 @@ TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, int& dropped) {
     int kept = 0;
     for (TopExp_Explorer f(sh.Current(), TopAbs_FACE); f.More(); f.Next()) {
       if (f.Current().Orientation() == TopAbs_INTERNAL) {
-        ++dropped;
+        dropped.push_back(f.Current());
         continue;
       }
       builder.Add(shell, f.Current());
@@ -234,6 +237,23 @@ TopoDS_Solid drop_internal_faces(const TopoDS_Solid& solid, int& dropped) {
     shell.Closed(BRep_Tool::IsClosed(shell));
     builder.Add(out, shell);
   }
+  return out;
+}
+
+/// ", from partition surfaces a, b, …" for the keys up to `last_surface` (the rest are planes
+/// added at concave edges or holes), at most 8 of them; empty if none.
+std::string surface_list(const std::set<int>& keys, int last_surface) {
+  std::string out;
+  int listed = 0, more = 0;
+  for (int k : keys) {
+    if (k > last_surface) continue;
+    if (listed == 8) {
+      ++more;
+      continue;
+    }
+    out += (listed++ == 0 ? ", from partition surfaces " : ", ") + std::to_string(k);
+  }
+  if (more > 0) out += " and " + std::to_string(more) + " more";
   return out;
 }
 
@@ -370,7 +390,8 @@ struct SplitResult {
   std::vector<char> invalid_ids;          ///< per solid: BRepCheck_Analyzer rejects it
   std::vector<double> volumes;            ///< per solid (of its triangulation)
   std::vector<Vec3> centroids;            ///< per solid
-  int internal = 0;
+  int internal = 0;                       ///< faces left inside a region (dropped)
+  std::set<int> internal_keys;            ///< the keys of the tools they come from
   double volume = 0;                      ///< Σ volumes
   int invalid = 0;
   bool ok = false;
@@ -396,7 +417,11 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
       for (const auto& im : images) out.origin.Bind(im, key);
     }
     for (TopExp_Explorer s(splitter.Shape(), TopAbs_SOLID); s.More(); s.Next()) {
-      TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), out.internal);
+      std::vector<TopoDS_Shape> inside;
+      TopoDS_Solid piece = drop_internal_faces(TopoDS::Solid(s.Current()), inside);
+      out.internal += static_cast<int>(inside.size());
+      for (const auto& f : inside)
+        if (out.origin.IsBound(f)) out.internal_keys.insert(out.origin.Find(f));
       out.centroids.emplace_back();
       out.volumes.push_back(volume_of(piece, deflection, &out.centroids.back()));
       out.volume += out.volumes.back();
@@ -641,6 +666,7 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
     tools.emplace_back(cuts.impl().faces[i], cuts.impl().ids[i]);
     max_id = std::max(max_id, cuts.impl().ids[i]);
   }
+  const int last_surface = max_id;  // keys above: planes added here
   out.tool_faces = static_cast<int>(cuts.size());
   if (params.cut_concave) {
     const auto planes = concave_planes(shape, boundary);
@@ -688,9 +714,12 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
                   std::to_string(100 * best_err) +
                   " % of the solid's volume (partition faces that overlap or leave gaps)" +
                   (best.internal > 0 ? "; " + std::to_string(best.internal) +
-                                           " cut faces end inside a region (the partition surfaces do not close it)"
+                                           " cut faces end inside a region (the partition surfaces do not close it)" +
+                                           surface_list(best.internal_keys, last_surface)
                                      : std::string());
   out.internal_faces = best.internal;
+  for (int key : best.internal_keys)
+    if (key <= last_surface) out.internal_surfaces.push_back(key);
   out.invalid_blocks = best.invalid;
   out.smooth_angle = params.smooth_angle_deg * std::numbers::pi / 180;
   out.sliver_width = params.sliver_width * boundary.diagonal;

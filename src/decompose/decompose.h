@@ -106,6 +106,7 @@ struct Decomposition {
   int hole_cuts = 0;        ///< O-grid half-planes added around through holes
   int slivers = 0;          ///< sliver regions dropped
   int internal_faces = 0;   ///< faces left inside a region (a cut that did not go through), removed
+  std::vector<int> internal_surfaces;  ///< the partition surfaces (ids) those faces come from
   double fuzzy = 0;         ///< fuzzy value used, model units
   double volume_error = 0;  ///< |Σ block volumes − solid volume| / solid volume
   int invalid_blocks = 0;   ///< blocks BRepCheck_Analyzer rejects

@@ -85,6 +85,9 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   const auto& d = run.blocks;
   EXPECT_EQ(d.count(decompose::BlockKind::Other), 0);
   EXPECT_EQ(d.invalid_blocks, 0);
+  if (d.internal_faces == 0) {
+    EXPECT_TRUE(d.internal_surfaces.empty());
+  }
   EXPECT_LT(d.volume_error, decompose::DecomposeParams{}.volume_tolerance)
       << "the blocks' volumes (of their triangulations) add up to the solid's";
   const auto& q = run.quality;
@@ -138,6 +141,28 @@ TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
     if (run.mesh) {  // a mesh kept to be looked at must be one the checks reject
       EXPECT_GT(run.quality.inverted + run.quality.nonconformal_faces, 0) << input;
     }
+  }
+}
+
+// Where cut faces are left inside a region (a partition surface that does not go through),
+// the decomposition names the partition surfaces they come from, in the report and in the
+// error. The plate with a round boss (medial route only) leaves some.
+TEST(HexMeshKnownGaps, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
+  const auto& run = pipeline_run("builtin:plate_cyl_boss", false);
+  const auto& d = run.blocks;
+  ASSERT_GT(d.internal_faces, 0) << run.failure;
+  ASSERT_FALSE(d.internal_surfaces.empty());
+  EXPECT_TRUE(std::is_sorted(d.internal_surfaces.begin(), d.internal_surfaces.end()));
+  const auto& surfaces = run.network.partition.surfaces;
+  std::string listed;
+  for (int id : d.internal_surfaces) {
+    ASSERT_GE(id, 0);
+    ASSERT_LT(id, static_cast<int>(surfaces.size()));
+    EXPECT_GT(surfaces[id].area, 0) << "partition surface " << id;
+    listed += (listed.empty() ? "from partition surfaces " : ", ") + std::to_string(id);
+  }
+  if (d.internal_surfaces.size() <= 8) {
+    EXPECT_NE(run.failure.find(listed), std::string::npos) << run.failure;
   }
 }
 
