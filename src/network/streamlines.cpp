@@ -918,12 +918,10 @@ class Tracer {
       // y = 0 ends at the half-disc's cylinder, or the top face z = 0 at its concave edge
       // under the rib.
       const bool near_boundary = r < params_.boundary_band * mo_.spacing;
-      if (near_boundary) {
-        const auto end = boundary_end(piece, dir);
-        if (end && end->feet_gap <= std::max(mo_.spacing, r)) {
-          end_on_boundary(piece, dir);
-          return;
-        }
+      const auto end = near_boundary ? boundary_end(piece, dir) : std::nullopt;
+      if (end && end->feet_gap <= std::max(mo_.spacing, r)) {
+        end_on_boundary(piece, end);
+        return;
       }
       for (size_t k = 0; k < mo_.surfaces.size(); ++k) {
         const MedialSurfaceId s2(static_cast<int>(k));
@@ -938,7 +936,7 @@ class Tracer {
       }
       best_x = p.x;
       if (next.empty() && near_boundary) {
-        end_on_boundary(piece, dir);
+        end_on_boundary(piece, end);
         return;
       }
       if (next.empty()) {
@@ -1119,19 +1117,6 @@ class Tracer {
     return g;
   }
 
-  /// Ends the piece on the boundary. The surface's mesh stops where its balls are still a
-  /// little away from the boundary: the last stretch is extrapolated to zero radius (from
-  /// the rate at which the radius falls along the trace), then put on the boundary where
-  /// the feet on the surface's two generators meet there (a convex edge).
-  void end_on_boundary(int piece, const Vec3& dir) {
-    net_.streamlines[piece].end = LineEnd::Boundary;
-    const auto end = boundary_end(piece, dir);
-    if (!end) return;
-    Vec3 x = end->x;
-    if (end->feet_gap < 0.5 * mo_.spacing) x = end->feet_mid;
-    push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
-  }
-
   /// Where the piece would reach the boundary going on along dir: its last stretch
   /// extrapolated to zero radius (from the rate at which the radius falls along the trace),
   /// with the distance between the feet of that point on the surface's two generators (small
@@ -1161,6 +1146,21 @@ class Tracer {
       if (f0 && f1) end.feet_gap = (*f0 - *f1).norm(), end.feet_mid = 0.5 * (*f0 + *f1);
     }
     return end;
+  }
+
+  /// Ends the piece on the boundary. The surface's mesh stops where its balls are still a
+  /// little away from the boundary: the last stretch is extrapolated to zero radius (from
+  /// the rate at which the radius falls along the trace), then put on the boundary where
+  /// the feet on the surface's two generators meet there (a convex edge).
+  void end_on_boundary(int piece, const Vec3& dir) { end_on_boundary(piece, boundary_end(piece, dir)); }
+
+  /// The same with the piece's boundary_end found already.
+  void end_on_boundary(int piece, const std::optional<BoundaryEnd>& end) {
+    net_.streamlines[piece].end = LineEnd::Boundary;
+    if (!end) return;
+    Vec3 x = end->x;
+    if (end->feet_gap < 0.5 * mo_.spacing) x = end->feet_mid;
+    push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
   }
 
   void push_point_raw(int piece, const Vec3& x, double r) {
