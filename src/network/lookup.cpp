@@ -1,6 +1,7 @@
 // Lookups on the medial object for the network stage.
 #include "network/lookup.h"
 
+#include <algorithm>
 #include <set>
 
 namespace mhx::network {
@@ -53,6 +54,21 @@ std::optional<Eigen::Vector3d> closest_on_generator(const medial::Generator& g, 
     for (int e : edges)
       if (const auto foot = exact.project_to_edge(EdgeId(e), p)) offer(foot->point);
     for (int v : vertices) offer(model.vertices[v].point);
+  }
+  return best;
+}
+
+std::optional<Eigen::Vector3d> closest_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,
+                                                      const Eigen::Vector3d& p) {
+  std::optional<Eigen::Vector3d> best;
+  double best_d = 1e300;
+  const auto& pl = e.polyline;
+  for (size_t i = 0; i + 1 < pl.size(); ++i) {
+    const Eigen::Vector3d a = mo.points[pl[i]].position, ab = mo.points[pl[i + 1]].position - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const Eigen::Vector3d q = a + t * ab;
+    const double d = (q - p).norm();
+    if (d < best_d) best_d = d, best = q;
   }
   return best;
 }

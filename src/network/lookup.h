@@ -1,5 +1,5 @@
 // Small lookups on the medial object shared by the network stage: which generator a boundary
-// entity belongs to, and the foot of a point on a generator.
+// entity belongs to, the foot of a point on a generator, the nearest point of a medial edge.
 #pragma once
 #include <Eigen/Core>
 #include <map>
@@ -23,5 +23,9 @@ std::optional<Eigen::Vector3d> foot_on_generator(const medial::Generator& g, con
 /// where no foot lies inside a face (near its border), so that it is always on the boundary.
 std::optional<Eigen::Vector3d> closest_on_generator(const medial::Generator& g, const geometry::BoundaryModel& model,
                                                     const geometry::ExactGeometry& exact, const Eigen::Vector3d& p);
+
+/// \brief The point of medial edge `e`'s polyline nearest to p (nullopt if it has no segment).
+std::optional<Eigen::Vector3d> closest_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,
+                                                      const Eigen::Vector3d& p);
 
 }  // namespace mhx::network

@@ -110,14 +110,8 @@ void join_retraced_entering_lines(Singularities& out, double tol) {
 /// a sheet runs along that sheet's border.
 double distance_to_edges(const medial::MedialObject& mo, const Vec3& x) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& e : mo.edges) {
-    const auto& pl = e.polyline;
-    for (size_t i = 0; i + 1 < pl.size(); ++i) {
-      const Vec3 a = mo.points[pl[i]].position, ab = mo.points[pl[i + 1]].position - a;
-      const double t = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      best = std::min(best, (a + t * ab - x).norm());
-    }
-  }
+  for (const auto& e : mo.edges)
+    if (const auto q = closest_on_medial_edge(mo, e, x)) best = std::min(best, (*q - x).norm());
   return best;
 }
 

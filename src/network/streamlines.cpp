@@ -893,14 +893,8 @@ class Tracer {
     double best_d = 1e300;
     Vec3 best_x = p.x;
     for (MedialEdgeId eid : mo_.surfaces[s.index()].edges) {
-      const auto& pl = mo_.edges[eid.index()].polyline;
-      for (size_t i = 0; i + 1 < pl.size(); ++i) {
-        const Vec3 a = mo_.points[pl[i]].position, b = mo_.points[pl[i + 1]].position;
-        const Vec3 ab = b - a;
-        const double t = ab.squaredNorm() > 0 ? std::clamp((p.x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-        const double d = (a + t * ab - p.x).norm();
-        if (d < best_d) best_d = d, best_e = eid, best_x = a + t * ab;
-      }
+      const auto q = closest_on_medial_edge(mo_, mo_.edges[eid.index()], p.x);
+      if (q && (*q - p.x).norm() < best_d) best_d = (*q - p.x).norm(), best_e = eid, best_x = *q;
     }
     std::vector<MedialSurfaceId> next;
     if (best_e.valid() && best_d <= seam_distance) {
