@@ -109,6 +109,12 @@ class Tracer {
         for (size_t k = 0; k < line.polyline.size(); ++k)
           line_grid_.add(line.surface, line.polyline[k], static_cast<int>(l), 0, k);
     }
+    // How far each Type-2 point is from the nearest other one on its surface.
+    room_.assign(sing.lines.size(), std::numeric_limits<double>::infinity());
+    for (const auto& [key, l] : singular_triangle_)
+      for (const auto& [key2, l2] : singular_triangle_)
+        if (l2 != l && key2.first == key.first)
+          room_[l] = std::min(room_[l], (singular_point(l) - singular_point(l2)).norm());
   }
 
   LineNetwork run() {
@@ -597,8 +603,11 @@ class Tracer {
     }
     if (k == 0 || k + 1 >= o.polyline.size() || triangles_[hit.piece][k] < 0) return std::nullopt;
     // Near an end of the other line, meeting it is joining it; a piece that goes on across a
-    // seam (into its children) has no end there.
+    // seam (into its children) has no end there. Near is within the guard, or a quarter of a
+    // line shorter than four guards: the sides of a disc's inner square under a small boss
+    // are shorter than its balls are large, and their middles are where lines cross them.
     const bool goes_on = o.end == LineEnd::MedialEdge && !o.children.empty();
+    if (o.parent < 0 && o.end == LineEnd::Singularity) guard = std::min(guard, 0.25 * o.length());
     if ((o.polyline[k] - o.polyline.front()).norm() < guard ||
         (!goes_on && (o.polyline[k] - o.polyline.back()).norm() < guard))
       return std::nullopt;
@@ -634,14 +643,15 @@ class Tracer {
     for (const auto& [key, l] : singular_triangle_) {
       if (key.first != sl.surface.value) continue;
       if (l == sl.singularity && travelled < 2 * guard) continue;
-      const Vec3 c = sing_.lines[l].polyline.size() == 3 ? sing_.lines[l].polyline[1] : sing_.lines[l].polyline.front();
+      const Vec3 c = singular_point(l);
       const double gap = (c - p.x).norm();
+      const double capture = capture_radius(l, r);
       // Heading for another singular point: captured within a cone around the direction.
       const bool heading = l != sl.singularity && gap < params_.singular_capture * travelled && sl.polyline.size() >= 2 &&
                            (p.x - sl.polyline[sl.polyline.size() - 2]).normalized().dot((c - p.x) / gap) >
                                std::cos(kPi / 4);
-      if ((gap < r && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
-        if (heading && gap >= r) bend_towards(sl, triangles_[piece], c);
+      if ((gap < capture && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
+        if (heading && gap >= capture) bend_towards(sl, triangles_[piece], c);
         sl.polyline.push_back(c);
         sl.radius.push_back(radius_at(m, {key.second, c}));
         triangles_[piece].push_back(key.second);
@@ -673,6 +683,9 @@ class Tracer {
     if (other.parent < 0 && other.singularity >= 0 && other.singularity != sl.singularity &&
         sing_.lines[other.singularity].type == SingularityType::Type2 && other.polyline.size() >= 2 &&
         (hit->x - other.polyline.front()).norm() <= (other.polyline[1] - other.polyline.front()).norm() * 1.01) {
+      // Not from farther than that point captures traces (see above): go on towards it.
+      const double capture = capture_radius(other.singularity, r);
+      if (capture < r && (other.polyline.front() - p.x).norm() > capture) return Join::None;
       sl.polyline.push_back(other.polyline.front());
       sl.radius.push_back(other.radius.front());
       triangles_[piece].push_back(-1);
@@ -681,8 +694,18 @@ class Tracer {
       return Join::Ended;
     }
     if (const auto c = crossing_point(piece, *hit, guard)) {
-      // Through it: both lines share the crossing point, which smoothing keeps in place.
       auto& o = net_.streamlines[hit->piece];
+      // Not yet: the trace goes on until it reaches the line, so that it crosses where the
+      // two meet rather than jumping up to r sideways onto the line's nearest point.
+      const double reach = params_.step * m.mean_edge;
+      double gap = 1e300;
+      for (size_t k : {*c - 1, *c}) {
+        const Vec3 a = o.polyline[k], ab = o.polyline[k + 1] - a;
+        const double t = ab.squaredNorm() > 0 ? std::clamp((p.x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+        gap = std::min(gap, (a + t * ab - p.x).norm());
+      }
+      if (gap > reach) return Join::None;
+      // Through it: both lines share the crossing point, which smoothing keeps in place.
       const int tri = triangles_[hit->piece][*c];
       triangles_[hit->piece][*c] = -1;
       p = {tri, o.polyline[*c]};
@@ -1209,6 +1232,18 @@ class Tracer {
     }
   }
 
+  /// How near a trace must come to singular point l to end there (r: the join radius):
+  /// within r, but never from halfway to another singular point: where they are closer
+  /// together than the balls are large (a disc's four points under a small boss), a line
+  /// running between them must reach the one it heads for.
+  double capture_radius(int l, double r) const { return std::min(r, 0.25 * room_[l]); }
+
+  /// A Type-2 line's singular point (the middle of its three points).
+  Vec3 singular_point(int l) const {
+    const auto& pl = sing_.lines[l].polyline;
+    return pl.size() == 3 ? pl[1] : pl.front();
+  }
+
   const medial::MedialObject& mo_;
   const crossfield::CrossField& field_;
   const Singularities& sing_;
@@ -1223,6 +1258,7 @@ class Tracer {
   std::map<std::pair<int, int>, int> gen_of_;
   std::map<std::pair<int, int>, int> singular_triangle_;  ///< (surface, triangle) → Type-2 line
   std::deque<Seed> queue_;
+  std::vector<double> room_;  ///< per singularity line: distance to the nearest other Type-2 point of its surface
   std::vector<std::pair<int, int>> retraced_;  ///< (piece, the piece whose line it takes in reverse)
   std::map<int, std::vector<std::pair<Vec3, int>>> crossings_;  ///< per surface: where pieces entered it
   static constexpr int kMaxGenerations = 64;

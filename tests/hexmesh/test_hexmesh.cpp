@@ -144,26 +144,30 @@ TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
   }
 }
 
-// Where cut faces are left inside a region (a partition surface that does not go through),
-// the decomposition names the partition surfaces they come from, in the report and in the
-// error. The plate with a round boss (medial route only) leaves some.
+// Where cut faces are left inside a region (a cut that does not go through), the
+// decomposition names the cuts (partition surfaces) they come from: a box cut through by one
+// plane (id 0) and half-way into one of its halves by another (id 1).
 TEST(HexMeshKnownGaps, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
-  const auto& run = pipeline_run("builtin:plate_cyl_boss", false);
-  const auto& d = run.blocks;
-  ASSERT_GT(d.internal_faces, 0) << run.failure;
-  ASSERT_FALSE(d.internal_surfaces.empty());
-  EXPECT_TRUE(std::is_sorted(d.internal_surfaces.begin(), d.internal_surfaces.end()));
-  const auto& surfaces = run.network.partition.surfaces;
-  std::string listed;
-  for (int id : d.internal_surfaces) {
-    ASSERT_GE(id, 0);
-    ASSERT_LT(id, static_cast<int>(surfaces.size()));
-    EXPECT_GT(surfaces[id].area, 0) << "partition surface " << id;
-    listed += (listed.empty() ? "from partition surfaces " : ", ") + std::to_string(id);
-  }
-  if (d.internal_surfaces.size() <= 8) {
-    EXPECT_NE(run.failure.find(listed), std::string::npos) << run.failure;
-  }
+  using V = Eigen::Vector3d;
+  const auto solid = geometry::load_solid("builtin:box");
+  const auto boundary = geometry::build_boundary_model(solid);
+  const auto& bb = boundary.bbox;
+  const V lo = bb.min() - V::Constant(1), hi = bb.max() + V::Constant(1);
+  const double x = bb.center().x(), y = bb.center().y();
+  const geometry::RuledStrip through{{V(x, lo.y(), hi.z()), V(x, hi.y(), hi.z())},
+                                     {V(x, lo.y(), lo.z()), V(x, hi.y(), lo.z())}, 0};
+  const double stop = bb.min().x() + 0.25 * bb.sizes().x();  // inside the half x < centre
+  const geometry::RuledStrip partway{{V(lo.x(), y, hi.z()), V(stop, y, hi.z())},
+                                     {V(lo.x(), y, lo.z()), V(stop, y, lo.z())}, 1};
+  const auto faces = geometry::make_ruled_faces({through, partway}, nullptr, 1e-3 * boundary.diagonal);
+  ASSERT_EQ(faces.size(), 2u);
+  decompose::DecomposeParams params;
+  params.cut_concave = params.cut_holes = false;
+  const auto d = decompose::decompose_solid(solid, boundary, faces, params);
+  EXPECT_EQ(d.blocks.size(), 2u) << "the part-way cut splits nothing; " << d.problem;
+  EXPECT_GT(d.internal_faces, 0);
+  EXPECT_EQ(d.internal_surfaces, std::vector<int>{1});
+  EXPECT_LT(d.volume_error, 1e-6);
 }
 
 // A medial object degenerate at something other than a cylinder (HexMe s17o, a sphere: every

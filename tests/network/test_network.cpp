@@ -527,8 +527,10 @@ TEST(NetworkPaperCases, HalfDiscTwoNegativesJoinedByOneSeparatrix) {
 // the boss's foot through four positive singularities, and the boss's own mid-surface has four
 // negative ones. From each positive point one streamline heads for the boss: it crosses the
 // concave circle's sheet, and where that sheet meets the boss's mid-surface it breaks in two,
-// one piece joining the boss's network across the hole, the other running up the sheet of the
-// boss's side and top to the boundary. The partition surfaces close.
+// one piece going on across the hole, the other running up the sheet of the boss's side and
+// top to the boundary. Across the hole it goes through the square of the boss's four negative
+// points (its two sides crossed, not ended on: no T-junction in the middle of a block face)
+// and meets the line from the opposite positive point. The partition surfaces close.
 TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
   const auto& c = network_run("builtin:plate_cyl_boss");
   const auto& net = c.run.network;
@@ -568,11 +570,25 @@ TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
       ++across;
       ASSERT_GE(path.size(), 3u) << "line " << l;
       EXPECT_TRUE(has_concave_generator(net.streamlines[path[path.size() - 2]].surface.value)) << "line " << l;
-      // Across the hole: it joins the boss's network.
-      const auto& last = net.streamlines[path.back()];
-      ASSERT_TRUE(last.end == LineEnd::Streamline || last.end == LineEnd::Singularity) << "line " << l;
-      const int target = last.end == LineEnd::Singularity ? last.end_target : net.streamlines[last.end_target].singularity;
-      EXPECT_FALSE(sing.lines.at(target).positive()) << "line " << l;
+      // Across the hole: it meets the line from the opposite positive point, the two lines
+      // one traced from each end (the later takes the earlier's points).
+      const int last_piece = path.back();
+      const auto& last = net.streamlines[last_piece];
+      ASSERT_EQ(last.end, LineEnd::Streamline) << "line " << l;
+      const int target = net.streamlines[last.end_target].singularity;
+      ASSERT_TRUE(sing.lines.at(target).positive()) << "line " << l;
+      const Eigen::Vector3d here = sing.lines[l].polyline[1], there = sing.lines[target].polyline[1];
+      EXPECT_LT((here.head<2>() + there.head<2>()).norm(), 0.05 * here.head<2>().norm())
+          << "line " << l << ": the opposite point";
+      // On the way, it crossed two sides of the negative points' square.
+      int sides = 0;
+      for (const auto& x : net.crossings) {
+        if (x.piece != last_piece && x.piece != last.end_target) continue;
+        if (x.other < 0 || net.streamlines[x.other].surface.value != boss_sheet) continue;
+        const auto& side = net.streamlines[x.other];
+        if (side.parent < 0 && !sing.lines[side.singularity].positive() && side.end == LineEnd::Singularity) ++sides;
+      }
+      EXPECT_EQ(sides, 2) << "line " << l;
       // The break: the other piece from the same seam ends on the boundary.
       const auto& split = net.streamlines[path[path.size() - 2]];
       ASSERT_EQ(split.children.size(), 2u) << "line " << l;
