@@ -153,6 +153,7 @@ geometry::FaceSet axis_ogrid_cuts(const geometry::Solid& solid, const geometry::
   auto add = [&](const std::optional<TopoDS_Face>& f) {
     if (!f) return;
     impl->faces.push_back(*f);
+    impl->strips.push_back(static_cast<int>(impl->ids.size()));
     impl->ids.push_back(static_cast<int>(impl->ids.size()));
   };
   const double pad = 0.05 * boundary.diagonal;

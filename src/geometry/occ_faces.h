@@ -10,7 +10,8 @@ namespace mhx::geometry {
 
 struct FaceSetImpl {
   std::vector<TopoDS_Face> faces;
-  std::vector<int> ids;  ///< faces[i] came from the strip of caller id ids[i]
+  std::vector<int> ids;     ///< faces[i] came from the strip of caller id ids[i]
+  std::vector<int> strips;  ///< and it was the input strip (or cut) of index strips[i]
 };
 
 }  // namespace mhx::geometry

@@ -37,6 +37,7 @@ FaceSet::FaceSet() : impl_(std::make_shared<FaceSetImpl>()) {}
 FaceSet::FaceSet(std::shared_ptr<const FaceSetImpl> impl) : impl_(std::move(impl)) {}
 std::size_t FaceSet::size() const { return impl_->faces.size(); }
 int FaceSet::id(std::size_t i) const { return impl_->ids[i]; }
+int FaceSet::strip(std::size_t i) const { return impl_->strips[i]; }
 
 int FaceSet::invalid() const {
   int bad = 0;
@@ -280,6 +281,7 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
       for (size_t k = 0; k < members.size(); ++k) {
         impl->faces.push_back(faces[k]);
         impl->ids.push_back(id);
+        impl->strips.push_back(static_cast<int>(members[k]));
         done[members[k]] = 1;
         for (const auto* line : {&strips[members[k]].a, &strips[members[k]].b})
           for (const auto& x : *line) {
@@ -301,6 +303,41 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
     if (s.a.size() < 2 || s.a.size() != s.b.size()) {
       ++skip;
       continue;
+    }
+    // A fan: the boundary line is a point to within the tolerance (the strip of a medial line
+    // onto a concave edge or corner that its balls all touch at one place). A ruled face
+    // there has an edge shorter than the splitter's fuzzy value, and the regions cut by it
+    // come out invalid; it is made of the planar triangles from the medial line's segments
+    // to the apex (the middle of the boundary line) instead.
+    if (planar_tol > 0) {
+      double span = 0;
+      for (const auto& x : s.b) span = std::max(span, (x - s.b.front()).norm());
+      if (span <= planar_tol) {
+        const Eigen::Vector3d apex = 0.5 * (s.b.front() + s.b.back());
+        std::vector<TopoDS_Face> fan;
+        bool ok = true;
+        for (size_t i = 0; i + 1 < s.a.size() && ok; ++i) {
+          const Eigen::Vector3d n = (s.a[i + 1] - s.a[i]).cross(apex - s.a[i]);
+          if (!(n.norm() > 1e-12 * (1 + (s.a[i + 1] - s.a[i]).squaredNorm()))) continue;  // collinear: no area
+          RuledStrip tri;
+          tri.a = {s.a[i], s.a[i + 1]};
+          tri.b = {apex, apex};
+          try {
+            fan.push_back(planar_strip(tri, s.a[i], n.normalized(), 1e-9 + 1e-6 * planar_tol));
+          } catch (const Standard_Failure&) {
+            fan.emplace_back();
+          }
+          ok = !fan.back().IsNull();
+        }
+        if (ok && !fan.empty()) {
+          for (const auto& f : fan) {
+            impl->faces.push_back(f);
+            impl->ids.push_back(s.id);
+            impl->strips.push_back(static_cast<int>(si));
+          }
+          continue;
+        }
+      }
     }
     // Both curves take the medial line's chord-length parameters, so that the rulings join
     // corresponding points (a boundary line may stand still where the medial line moves).
@@ -330,6 +367,7 @@ FaceSet make_ruled_faces(const std::vector<RuledStrip>& strips, int* skipped, do
       }
       impl->faces.push_back(f);
       impl->ids.push_back(s.id);
+      impl->strips.push_back(static_cast<int>(si));
     } catch (const Standard_Failure&) {
       ++skip;
     }

@@ -28,6 +28,8 @@ class FaceSet {
   const FaceSetImpl& impl() const { return *impl_; }
   std::size_t size() const;
   int id(std::size_t i) const;
+  /// Index of the input strip face i came from (a fan gives several faces; see make_ruled_faces).
+  int strip(std::size_t i) const;
   /// Faces that BRepCheck_Analyzer finds invalid.
   int invalid() const;
   /// Faces on a plane (the rest are ruled B-spline faces).
@@ -53,7 +55,9 @@ std::vector<RuledStrip> merge_flat_pairs(const std::vector<RuledStrip>& strips, 
 std::vector<RuledStrip> simplify_strips(const std::vector<RuledStrip>& strips, double tol);
 
 /// \brief One ruled face per strip; strips that give no face (too short, degenerate) are
-/// skipped and counted in `skipped`.
+/// skipped and counted in `skipped`. A fan (a strip whose boundary line is one point to within
+/// `planar_tol`, when it is > 0) gives the planar triangles from its medial line's segments to
+/// that point instead.
 /// When `planar_tol` > 0, the strips of one id whose points all lie within `planar_tol` of one
 /// plane are projected onto it and made planar polygon faces instead (OpenCASCADE intersects
 /// planes analytically; two B-spline faces meeting flat along an edge cost it minutes).

@@ -353,3 +353,35 @@ TEST(RuledFaces, PlanarFacesAllOrNoneOfAnId) {
   EXPECT_NEAR(flat.area(), 0.5 + 1.0, 1e-9);
   EXPECT_EQ(make_ruled_faces({t2, q2}, nullptr, 0).planar(), 0);
 }
+
+// A fan (a strip whose boundary line is one point to within the tolerance: a medial line's
+// strip onto a concave edge it touches at one place) is the planar triangles from the medial
+// line's segments to that point, all from the one strip; a ruled face there would have an
+// edge shorter than the splitter's fuzzy value. Above the tolerance it stays one ruled face.
+TEST(RuledFaces, FanOntoOnePointIsPlanarTriangles) {
+  using V = Eigen::Vector3d;
+  const V apex(0, 0, 0);
+  RuledStrip fan;
+  fan.id = 3;
+  fan.a = {V(1, 0, 1), V(1, 1, 1.2), V(0, 1.5, 1.5), V(-1, 1, 1.1)};  // bent: on no plane
+  const double spread = 2e-4;
+  for (size_t i = 0; i < fan.a.size(); ++i) fan.b.push_back(apex + V(spread * i / 3.0, 0, 0));
+  const FaceSet faces = make_ruled_faces({fan}, nullptr, 1e-3);
+  ASSERT_EQ(faces.size(), 3u);
+  EXPECT_EQ(faces.planar(), 3);
+  EXPECT_EQ(faces.invalid(), 0);
+  double area = 0;
+  const V mid = apex + V(spread / 2, 0, 0);
+  for (size_t i = 0; i + 1 < fan.a.size(); ++i) area += 0.5 * (fan.a[i + 1] - fan.a[i]).cross(mid - fan.a[i]).norm();
+  EXPECT_NEAR(faces.area(), area, 1e-9 * area);
+  for (size_t i = 0; i < faces.size(); ++i) {
+    EXPECT_EQ(faces.id(i), 3);
+    EXPECT_EQ(faces.strip(i), 0);
+  }
+  // Feet spread over more than the tolerance: a ruled face.
+  RuledStrip wide = fan;
+  for (size_t i = 0; i < wide.b.size(); ++i) wide.b[i] = apex + V(0.01 * i, 0, 0);
+  const FaceSet ruled = make_ruled_faces({wide}, nullptr, 1e-3);
+  ASSERT_EQ(ruled.size(), 1u);
+  EXPECT_EQ(ruled.planar(), 0);
+}

@@ -242,10 +242,13 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
     mesh_area += ps.area;
     for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id});
   }
-  // One face per strip, or per flat pair of strips made one (a plate's strips to its two faces).
+  // Every strip gives faces, or every flat pair of strips made one (a plate's strips to its two
+  // faces): one face each, or one planar triangle per segment of a fan onto one point.
   const double tol = app::NetworkOptions{}.face_tolerance * c.run.fields.medial.boundary.diagonal;
-  EXPECT_EQ(faces.size(), geometry::merge_flat_pairs(strips, tol).size());
-  EXPECT_LE(faces.size(), strips.size());
+  std::map<int, int> per_strip;
+  for (size_t i = 0; i < faces.size(); ++i) ++per_strip[faces.strip(i)];
+  EXPECT_EQ(per_strip.size(), geometry::merge_flat_pairs(strips, tol).size());
+  EXPECT_LE(per_strip.size(), strips.size());
   EXPECT_NEAR(faces.area(), mesh_area, 0.03 * mesh_area + 1e-12);
   std::set<int> used;
   for (const auto& s : net.streamlines)
