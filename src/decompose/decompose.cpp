@@ -199,9 +199,34 @@ std::vector<TopoDS_Face> concave_planes(const TopoDS_Shape& solid, const geometr
       add(a);
       add(b);
     }
+  // A cylinder meeting one of those planes at a concave edge, its axis along the plane's
+  // normal (a round boss on a plate): the whole cylinder, on through the plate, so that the
+  // blocks under the boss end where the boss's own do.
+  std::vector<gp_Cylinder> cylinders;
+  for (const auto& [e, a, b] : edge_face_pairs(solid)) {
+    if (!(is_concave(e, a, b) || is_concave(e, b, a))) continue;
+    BRepAdaptor_Surface sa(a), sb(b);
+    const bool ab = sa.GetType() == GeomAbs_Plane && sb.GetType() == GeomAbs_Cylinder;
+    const bool ba = sb.GetType() == GeomAbs_Plane && sa.GetType() == GeomAbs_Cylinder;
+    if (!ab && !ba) continue;
+    const gp_Pln pl = ab ? sa.Plane() : sb.Plane();
+    const gp_Cylinder cyl = ab ? sb.Cylinder() : sa.Cylinder();
+    if (!cyl.Axis().IsParallel(pl.Axis(), 1e-6)) continue;
+    const double tol = 1e-6 * boundary.diagonal;
+    bool known = false;
+    for (const auto& c : cylinders)
+      known = known || (c.Axis().IsCoaxial(cyl.Axis(), 1e-6, tol) && std::abs(c.Radius() - cyl.Radius()) < tol);
+    if (!known) cylinders.push_back(cyl);
+  }
   const Vec3 centre = boundary.bbox.center();
   const double half = boundary.diagonal;
   std::vector<TopoDS_Face> out;
+  for (const auto& cyl : cylinders) {
+    double u, v;
+    ElSLib::Parameters(cyl, gp_Pnt(centre.x(), centre.y(), centre.z()), u, v);
+    BRepBuilderAPI_MakeFace mf(cyl, 0, 2 * std::numbers::pi, v - half, v + half);
+    if (mf.IsDone()) out.push_back(mf.Face());
+  }
   for (auto pl : planes) {
     // Re-centre the plane's frame on the box centre so that ±half covers the solid.
     double u, v;

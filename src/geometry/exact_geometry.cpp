@@ -551,6 +551,9 @@ std::optional<Foot> ExactGeometry::project_to_edge(EdgeId e, const Vec3& p) cons
   if (!q.projector) return std::nullopt;
   std::optional<Foot> best;
   const double margin = 1e-9 * (q.last - q.first);
+  // A closed edge (a whole circle) has no ends: its vertex is a point of it like any other.
+  const bool closed = q.period > 0 && q.last - q.first >= q.period - q.tol_u;
+  const auto at_end = [&](double t) { return !closed && (t <= q.first + margin || t >= q.last - margin); };
   const gp_Pnt gp = pnt(p);
   if (q.type == GeomAbs_Line || q.type == GeomAbs_Circle) {
     // OCCT's closed-form extrema, filtered as GeomAPI_ProjectPointOnCurve does (periodic
@@ -563,7 +566,7 @@ std::optional<Foot> ExactGeometry::project_to_edge(EdgeId e, const Vec3& p) cons
       double t = ext.Point(k).Parameter();
       if (q.period > 0) t = ElCLib::InPeriod(t, q.first, q.first + q.period);
       if (t < q.first - q.tol_u || t > q.last + q.tol_u) continue;
-      if (t <= q.first + margin || t >= q.last - margin) continue;
+      if (at_end(t)) continue;
       const double d = std::sqrt(ext.SquareDistance(k));
       if (!best || d < best->distance) best = Foot{vec(ext.Point(k).Value()), d};
     }
@@ -572,7 +575,7 @@ std::optional<Foot> ExactGeometry::project_to_edge(EdgeId e, const Vec3& p) cons
   q.projector->Perform(gp);
   for (int k = 1; k <= q.projector->NbPoints(); ++k) {
     const double t = q.projector->Parameter(k);
-    if (t <= q.first + margin || t >= q.last - margin) continue;
+    if (at_end(t)) continue;
     const double d = q.projector->Distance(k);
     if (!best || d < best->distance) best = Foot{vec(q.projector->Point(k)), d};
   }

@@ -126,7 +126,9 @@ Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
   };
   if (gen.kind == EntityKind::Vertex) return n;
   if (gen.kind == EntityKind::Edge) {
-    consider_ends(model.edges[gen.members[0]]);
+    // A closed edge's vertex is no end of it (its projection covers that point too).
+    const auto& be = model.edges[gen.members[0]];
+    if (!(n.interior && be.vertices[0] == be.vertices[1])) consider_ends(be);
     return n;
   }
   auto member = [&](FaceId f) { return f.valid() && std::count(gen.members.begin(), gen.members.end(), f.value) > 0; };

@@ -162,6 +162,37 @@ TEST(Geometry, ExactProjectionOnABox) {
   ASSERT_TRUE(top.has_value());
 }
 
+// A closed edge (a whole circle: the round boss's foot, the disc's rims) has no ends: a point
+// whose nearest point on it is its vertex projects there, at its distance, in both the
+// closed-form and OCCT's projections. (It had no foot: the footprint of the boss's sheets lost
+// the vertex on the x axis, and a notch in their mesh bent the partition surface there.)
+TEST(Geometry, ClosedEdgeProjectsOntoItsVertex) {
+  int closed = 0;
+  for (const char* input : {"builtin:plate_cyl_boss", "builtin:disc"}) {
+    SCOPED_TRACE(input);
+    const Solid s = load_solid(input);
+    const BoundaryModel m = build_boundary_model(s);
+    for (const bool analytic : {true, false}) {
+      ExactGeometry exact(s, m, ExactGeometryOptions{.analytic_projections = analytic});
+      for (size_t e = 0; e < m.edges.size(); ++e) {
+        const auto& be = m.edges[e];
+        if (be.seam || be.degenerate || be.vertices[0] != be.vertices[1] || be.polyline.size() < 3) continue;
+        ++closed;
+        const Vec3 v = m.vertices[be.vertices[0].index()].point;
+        // Along the circle's axis from its vertex, the vertex is the nearest point of the circle.
+        const Vec3 n = (be.polyline[1] - v).cross(be.polyline[2] - v).normalized();
+        for (const double d : {1e-3, 0.1}) {
+          const auto foot = exact.project_to_edge(EdgeId(static_cast<int>(e)), v + d * n);
+          ASSERT_TRUE(foot.has_value()) << "edge " << e << " offset " << d;
+          EXPECT_NEAR(foot->distance, d, 1e-9);
+          EXPECT_LT((foot->point - v).norm(), 1e-9);
+        }
+      }
+    }
+  }
+  EXPECT_GE(closed, 4);
+}
+
 // The polygon classifier (pcurve polygons plus a grid) must agree with OpenCASCADE's on every
 // query, above all next to the border: points near boundary-mesh nodes (many lie on the face's
 // edges, arcs included), at offsets from 1e-10 to 1e-2 of the diagonal along the face. The two

@@ -431,6 +431,27 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
   EXPECT_GE(run.quality.min_scaled_jacobian, 0.68);
 }
 
+// The plate with a round boss by the medial route alone (paper Figs. 30–34 in small): the
+// diagonals from the plate's four positive points cross the square of the boss's four negative
+// points, the concave circle's plane and cylinder cut the solid at the boss's foot, and every
+// region is a mapped block; the mesh is conformal across the boss's foot (the blocks under the
+// boss end where the boss's own do) and keeps the solid's volume.
+TEST(HexMeshPaperCases, RoundBossIsMappedBlocksByTheMedialRoute) {
+  const auto& run = pipeline_run("builtin:plate_cyl_boss", false);
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_TRUE(run.mesh.has_value());
+  const auto& d = run.blocks;
+  EXPECT_EQ(d.count(decompose::BlockKind::Mappable), static_cast<int>(d.blocks.size()));
+  EXPECT_EQ(d.invalid_blocks, 0);
+  EXPECT_EQ(d.internal_faces, 0);
+  EXPECT_EQ(run.quality.inverted, 0);
+  EXPECT_EQ(run.quality.nonconformal_faces, 0);
+  const auto& b = run.network.fields.medial.boundary;
+  EXPECT_LE(std::abs(run.quality.volume - b.volume) / b.volume, 0.005);
+  EXPECT_GE(run.quality.min_scaled_jacobian, 0.6);
+  EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
+}
+
 namespace {
 
 /// Checks that `run` cut `hole_cuts` O-grid faces and made `blocks` blocks, all mapped; their
