@@ -86,6 +86,8 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
                  {"vertices", m.vertices.size()},
                  {"points", m.points.size()},
                  {"samples", m.samples},
+                 {"failed_lifts", m.failed_lifts},
+                 {"lifted_points", m.lifted_points},
                  {"spacing", m.spacing},
                  {"max_radius_error", check.max_radius_error},
                  {"max_touch_length_error", check.max_touch_length_error},

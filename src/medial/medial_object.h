@@ -85,6 +85,11 @@ struct MedialObject {
   std::vector<Degeneracy> degeneracies;         ///< empty when the medial object is generic
   double spacing = 0;                           ///< boundary sample spacing used (model units)
   int samples = 0;                              ///< number of boundary samples
+  /// Footprint-mesh vertices of the re-meshed sheets whose ball was not found (no root of the
+  /// growth, or a closer generator than the one it was labelled with): the triangles around
+  /// each are left out, a notch in the sheet.
+  int failed_lifts = 0;
+  int lifted_points = 0;                        ///< footprint-mesh vertices lifted onto re-meshed sheets
   MedialTimes times;                            ///< not part of the result: differs run to run
 };
 

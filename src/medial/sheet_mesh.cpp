@@ -574,6 +574,7 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
         lifted[n] = std::move(mp);
         valid[n] = good;
       });
+      const int failed = static_cast<int>(std::count(valid.begin(), valid.end(), 0));
       {
         std::vector<std::array<int, 3>> kept;
         for (const auto& t : s.triangles)
@@ -621,6 +622,8 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
       }
       // Keep the topology the Voronoi analysis found: same number of pieces, else keep the fans.
       if (made.size() != known->second.size()) continue;
+      mo.failed_lifts += failed;
+      mo.lifted_points += static_cast<int>(pts.size());
       for (int old : known->second) drop[old] = 1;
       for (auto& mp : new_points) mo.points.push_back(std::move(mp));
       for (auto& part : made) fresh.push_back(std::move(part));

@@ -65,6 +65,12 @@ void check_invariants(const std::string& input) {
   // Every point against exact projections on every boundary entity (run_medial checks them all).
   EXPECT_LE(run.report["medial"]["max_radius_error"].get<double>(), tol);
   EXPECT_EQ(run.report["medial"]["checked_points"].get<int>(), static_cast<int>(mo.points.size()));
+  // Footprint vertices whose ball was not found leave notches in their sheets: few of them
+  // (a ratchet: 2.9 % on s10o at worst, 0.05 % on the round boss since closed edges have no
+  // ends; it was a notch there that bent a partition surface).
+  EXPECT_GT(mo.lifted_points, 0);
+  EXPECT_LE(mo.failed_lifts, 0.03 * mo.lifted_points);
+  EXPECT_EQ(run.report["medial"]["failed_lifts"].get<int>(), mo.failed_lifts);
   // Touching vectors end on the entity they name (a subsample: BRepExtrema per entity is slow).
   const int stride = std::max<int>(1, static_cast<int>(mo.points.size()) / 400);
   const MedialCheck c = check_medial(mo, exact, b.diagonal, stride, true, /*brep_extrema=*/true);
