@@ -241,6 +241,7 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                   {"dangling", net.dangling},
                   {"crossings", net.crossings.size()},
                   {"fallback_seeds", net.fallback_seeds},
+                  {"seam_runs", net.seam_runs},
                   {"closed", net.closed.size()},
                   {"ends", ends}};
 

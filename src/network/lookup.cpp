@@ -58,6 +58,20 @@ std::optional<Eigen::Vector3d> closest_on_generator(const medial::Generator& g, 
   return best;
 }
 
+Eigen::Vector3d medial_edge_tangent(const medial::MedialObject& mo, const medial::MedialEdge& e, const Eigen::Vector3d& p) {
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_d = 1e300;
+  const auto& pl = e.polyline;
+  for (size_t i = 0; i + 1 < pl.size(); ++i) {
+    const Eigen::Vector3d a = mo.points[pl[i]].position, ab = mo.points[pl[i + 1]].position - a;
+    if (!(ab.squaredNorm() > 0)) continue;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double d = (a + t * ab - p).norm();
+    if (d < best_d) best_d = d, best = ab.normalized();
+  }
+  return best;
+}
+
 std::optional<Eigen::Vector3d> closest_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,
                                                       const Eigen::Vector3d& p) {
   std::optional<Eigen::Vector3d> best;

@@ -1043,6 +1043,9 @@ class Tracer {
       }
       if (d2.norm() == 0) continue;
       d2.normalize();
+      if (best_e.valid() && best_d <= seam_distance &&
+          std::abs(d2.dot(medial_edge_tangent(mo_, mo_.edges[best_e.index()], best_x))) > std::cos(25 * kPi / 180))
+        ++net_.seam_runs;
       const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
       net_.streamlines[piece].children.push_back(id);
       net_.streamlines[id].associated = shared;

@@ -766,6 +766,9 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
     EXPECT_EQ(open.length, 0) << in << ": surface " << open.worst_surface << " ends " << open.worst << " inside at "
                               << open.worst_at.transpose();
   }
+  // Nor does any continuation set off along the seam it crosses (the three HexMe models that
+  // do, i10o, s10o and s14o, are the ones whose partition surfaces do not close).
+  for (const auto& in : inputs) EXPECT_EQ(network_run(in).run.network.seam_runs, 0) << in;
   // None of those but the flip prism (below) needed a closing strip (a piece projected onto its
   // sheet's second generator because nothing else went on from its medial line).
   for (const auto& in : inputs) {
