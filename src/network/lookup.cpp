@@ -58,33 +58,33 @@ std::optional<Eigen::Vector3d> closest_on_generator(const medial::Generator& g, 
   return best;
 }
 
-Eigen::Vector3d medial_edge_tangent(const medial::MedialObject& mo, const medial::MedialEdge& e, const Eigen::Vector3d& p) {
-  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+std::optional<EdgeFoot> foot_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,
+                                            const Eigen::Vector3d& p) {
+  std::optional<EdgeFoot> best;
   double best_d = 1e300;
   const auto& pl = e.polyline;
   for (size_t i = 0; i + 1 < pl.size(); ++i) {
     const Eigen::Vector3d a = mo.points[pl[i]].position, ab = mo.points[pl[i + 1]].position - a;
-    if (!(ab.squaredNorm() > 0)) continue;
-    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const double d = (a + t * ab - p).norm();
-    if (d < best_d) best_d = d, best = ab.normalized();
+    const bool flat = !(ab.squaredNorm() > 0);
+    const double t = flat ? 0.0 : std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Eigen::Vector3d q = a + t * ab;
+    const double d = (q - p).norm();
+    // A segment of zero length ties with its neighbour's end: it gives the point, not the direction.
+    if (d < best_d) {
+      best_d = d;
+      best = EdgeFoot{q, flat ? Eigen::Vector3d::Zero() : Eigen::Vector3d(ab.normalized())};
+    } else if (d == best_d && !flat && best->tangent.squaredNorm() == 0) {
+      best->tangent = ab.normalized();
+    }
   }
   return best;
 }
 
 std::optional<Eigen::Vector3d> closest_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,
                                                       const Eigen::Vector3d& p) {
-  std::optional<Eigen::Vector3d> best;
-  double best_d = 1e300;
-  const auto& pl = e.polyline;
-  for (size_t i = 0; i + 1 < pl.size(); ++i) {
-    const Eigen::Vector3d a = mo.points[pl[i]].position, ab = mo.points[pl[i + 1]].position - a;
-    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    const Eigen::Vector3d q = a + t * ab;
-    const double d = (q - p).norm();
-    if (d < best_d) best_d = d, best = q;
-  }
-  return best;
+  const auto f = foot_on_medial_edge(mo, e, p);
+  if (!f) return std::nullopt;
+  return f->point;
 }
 
 }  // namespace mhx::network

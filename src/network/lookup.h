@@ -24,9 +24,13 @@ std::optional<Eigen::Vector3d> foot_on_generator(const medial::Generator& g, con
 std::optional<Eigen::Vector3d> closest_on_generator(const medial::Generator& g, const geometry::BoundaryModel& model,
                                                     const geometry::ExactGeometry& exact, const Eigen::Vector3d& p);
 
-/// \brief The unit direction of medial edge `e`'s polyline segment nearest to p (zero if it has
-/// no segment of positive length).
-Eigen::Vector3d medial_edge_tangent(const medial::MedialObject& mo, const medial::MedialEdge& e, const Eigen::Vector3d& p);
+/// \brief The point of medial edge `e`'s polyline nearest to p, and the unit direction of the
+/// segment it lies on (zero where only segments of zero length are that near).
+struct EdgeFoot {
+  Eigen::Vector3d point, tangent;
+};
+std::optional<EdgeFoot> foot_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,
+                                            const Eigen::Vector3d& p);
 
 /// \brief The point of medial edge `e`'s polyline nearest to p (nullopt if it has no segment).
 std::optional<Eigen::Vector3d> closest_on_medial_edge(const medial::MedialObject& mo, const medial::MedialEdge& e,

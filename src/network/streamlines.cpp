@@ -914,10 +914,11 @@ class Tracer {
     // The nearest medial edge of this surface.
     MedialEdgeId best_e;
     double best_d = 1e300;
-    Vec3 best_x = p.x;
+    Vec3 best_x = p.x, best_tangent = Vec3::Zero();
     for (MedialEdgeId eid : mo_.surfaces[s.index()].edges) {
-      const auto q = closest_on_medial_edge(mo_, mo_.edges[eid.index()], p.x);
-      if (q && (*q - p.x).norm() < best_d) best_d = (*q - p.x).norm(), best_e = eid, best_x = *q;
+      const auto q = foot_on_medial_edge(mo_, mo_.edges[eid.index()], p.x);
+      if (q && (q->point - p.x).norm() < best_d)
+        best_d = (q->point - p.x).norm(), best_e = eid, best_x = q->point, best_tangent = q->tangent;
     }
     std::vector<MedialSurfaceId> next;
     if (best_e.valid() && best_d <= seam_distance) {
@@ -1043,8 +1044,7 @@ class Tracer {
       }
       if (d2.norm() == 0) continue;
       d2.normalize();
-      if (best_e.valid() && best_d <= seam_distance &&
-          std::abs(d2.dot(medial_edge_tangent(mo_, mo_.edges[best_e.index()], best_x))) > std::cos(25 * kPi / 180))
+      if (best_e.valid() && best_d <= seam_distance && std::abs(d2.dot(best_tangent)) > std::cos(25 * kPi / 180))
         ++net_.seam_runs;
       const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
       net_.streamlines[piece].children.push_back(id);
