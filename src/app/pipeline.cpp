@@ -241,7 +241,8 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                   {"dangling", net.dangling},
                   {"crossings", net.crossings.size()},
                   {"fallback_seeds", net.fallback_seeds},
-                  {"seam_runs", net.seam_runs},
+                  {"seam_runs", std::count_if(net.streamlines.begin(), net.streamlines.end(),
+                                              [](const auto& p) { return p.along_seam; })},
                   {"closed", net.closed.size()},
                   {"ends", ends}};
 

@@ -136,16 +136,23 @@ class Tracer {
     // generator, and go on across the seams they reach into the sheets holding it.
     for (int round = 0; closer_ && round < params_.closing_rounds; ++round) {
       const size_t first = net_.streamlines.size();
-      for (const auto& [piece, g] : closer_(net_)) {
-        auto& assoc = net_.streamlines[piece].associated;
-        if (std::count(assoc.begin(), assoc.end(), g)) continue;
-        assoc.insert(std::upper_bound(assoc.begin(), assoc.end(), g), g);
-        net_.closed.emplace_back(piece, g);
-        if (net_.streamlines[piece].end == LineEnd::MedialEdge) carry_on(piece, g);
-      }
+      // Pieces along a seam last: one that took a generator carried on along the seam this
+      // round (see finish_on_border) is closed by it already.
+      const auto closings = closer_(net_);
+      given_.clear();
+      for (const bool along : {false, true})
+        for (const auto& [piece, g] : closings) {
+          if (net_.streamlines[piece].along_seam != along || (along && given_.count(piece))) continue;
+          auto& assoc = net_.streamlines[piece].associated;
+          if (std::count(assoc.begin(), assoc.end(), g)) continue;
+          assoc.insert(std::upper_bound(assoc.begin(), assoc.end(), g), g);
+          net_.closed.emplace_back(piece, g);
+          if (net_.streamlines[piece].end == LineEnd::MedialEdge) carry_on(piece, g);
+        }
       if (net_.streamlines.size() == first) break;
       trace_queue(first);
     }
+    snap_to_seams();
     for (const auto& p : net_.streamlines) net_.dangling += p.end == LineEnd::Open;
     return std::move(net_);
   }
@@ -493,6 +500,41 @@ class Tracer {
       b.radius.back() = a.radius.front();
       a.polyline.assign(b.polyline.rbegin(), b.polyline.rend());
       a.radius.assign(b.radius.rbegin(), b.radius.rend());
+    }
+  }
+
+  /// Pieces along a seam that project onto a generator their sheet does not have (one carried
+  /// on along the seam) lie on the seam: each inner point within half a ball radius of its
+  /// medial edge moves onto it (and stays there). Traced on the sheet, they drift into it,
+  /// where the ball no longer touches that generator (i10o's feet on the slope face were
+  /// 8.5–8.8 from points whose ball had shrunk to 7.6).
+  /// Done once the network is complete (the generators come in closing rounds); a piece and
+  /// its retraced twin keep one line.
+  void snap_to_seams() {
+    std::set<int> snapped;
+    for (size_t i = 0; i < net_.streamlines.size(); ++i) {
+      auto& sl = net_.streamlines[i];
+      if (!sl.along_seam || sl.parent < 0) continue;
+      const auto gs = generators(sl.surface);
+      if (std::all_of(sl.associated.begin(), sl.associated.end(), [&](int g) { return g == gs[0] || g == gs[1]; }))
+        continue;
+      const int e = net_.streamlines[sl.parent].end_target;
+      if (e < 0 || net_.streamlines[sl.parent].end != LineEnd::MedialEdge) continue;
+      for (size_t k = 1; k + 1 < sl.polyline.size(); ++k) {
+        const auto f = foot_on_medial_edge(mo_, mo_.edges[e], sl.polyline[k]);
+        if (!f || (f->point - sl.polyline[k]).norm() > 0.5 * sl.radius[k]) continue;
+        sl.polyline[k] = f->point;
+        sl.radius[k] = exact_.distance_to_boundary_fast(f->point);
+        snapped.insert(static_cast<int>(i));
+      }
+    }
+    for (const auto& [a, b] : retraced_) {
+      const bool from_b = snapped.count(b) > 0;
+      if (!from_b && !snapped.count(a)) continue;
+      const auto& src = net_.streamlines[from_b ? b : a];
+      auto& dst = net_.streamlines[from_b ? a : b];
+      dst.polyline.assign(src.polyline.rbegin(), src.polyline.rend());
+      dst.radius.assign(src.radius.rbegin(), src.radius.rend());
     }
   }
 
@@ -898,6 +940,38 @@ class Tracer {
     return true;
   }
 
+  /// The direction in which a trace reaching a seam at x along `dir` goes on into the sheet of
+  /// `m2` (p2: x's nearest point there): along the line where the partition plane (touching
+  /// vector to g × dir, returned in np) meets the sheet, the way that leads into it; else
+  /// straight in from the border. Zero if there is none.
+  Vec3 entry_direction(const SurfaceMesh& m2, const SurfacePoint& p2, int g, const Vec3& x, const Vec3& dir, Vec3& np) const {
+    const auto& tri = m2.triangles[p2.triangle];
+    Vec3 inward = (m2.positions[tri[0]] + m2.positions[tri[1]] + m2.positions[tri[2]]) / 3 - p2.x;
+    const Vec3 n2 = m2.normal[p2.triangle];
+    inward -= inward.dot(n2) * n2;
+    // The partition surface's normal: the shared touching vector × the trace's direction.
+    const auto t = touch_to(g, x);
+    Vec3 d2 = inward;
+    if (t && t->norm() > 0 && t->normalized().cross(dir).norm() > 0.1) {
+      np = t->normalized().cross(dir).normalized();
+      const Vec3 c = np.cross(n2);
+      if (c.norm() > 0.2) {
+        // Of ±c, the one that leads into s2 from its border: towards the bulk of s2's mesh
+        // within a few edges of the foot. The foot's triangle alone does not tell: at a
+        // corner, or on a sliver along the border, its centroid lies almost along the border,
+        // and the sign would follow the last digits of the mesh.
+        double side = 0;
+        const double reach = 3 * m2.mean_edge;
+        for (const Vec3& q : m2.positions)
+          if ((q - p2.x).squaredNorm() < reach * reach) side += (q - p2.x).dot(c);
+        const bool forward = side != 0 ? side > 0 : c.dot(inward) >= 0;
+        d2 = forward ? c : Vec3(-c);
+      }
+    }
+    if (d2.norm() > 0) d2.normalize();
+    return d2;
+  }
+
   /// The piece reached its surface's border at p going along dir: the boundary (radius → 0),
   /// or a medial edge, where it continues into the other surfaces sharing a generator with it.
   void finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir, int only_generator = -1) {
@@ -983,6 +1057,7 @@ class Tracer {
     const std::vector<int> assoc = once_more ? std::vector<int>{only_generator} : net_.streamlines[piece].associated;
     std::set<MedialSurfaceId> taken;
     for (int c : net_.streamlines[piece].children) taken.insert(net_.streamlines[c].surface);
+    const bool on_seam = best_e.valid() && best_d <= seam_distance;
     int joined_to = -1;
     for (MedialSurfaceId s2 : next) {
       if (s2 == s || (once_more && taken.count(s2))) continue;
@@ -1018,38 +1093,32 @@ class Tracer {
         net_.streamlines[piece].why = "too many seam crossings";
         return;
       }
-      const auto& tri = m2.triangles[p2.triangle];
-      Vec3 inward = (m2.positions[tri[0]] + m2.positions[tri[1]] + m2.positions[tri[2]]) / 3 - p2.x;
-      const Vec3 n2 = m2.normal[p2.triangle];
-      inward -= inward.dot(n2) * n2;
-      // The partition surface's normal: the shared touching vector × the trace's direction.
-      const auto t = touch_to(shared.front(), best_x);
-      Vec3 d2 = inward;
       Vec3 np = Vec3::Zero();
-      if (t && t->norm() > 0 && t->normalized().cross(dir).norm() > 0.1) {
-        np = t->normalized().cross(dir).normalized();
-        const Vec3 c = np.cross(n2);
-        if (c.norm() > 0.2) {
-          // Of ±c, the one that leads into s2 from its border: towards the bulk of s2's mesh
-          // within a few edges of the foot. The foot's triangle alone does not tell: at a
-          // corner, or on a sliver along the border, its centroid lies almost along the border,
-          // and the sign would follow the last digits of the mesh.
-          double side = 0;
-          const double reach = 3 * m2.mean_edge;
-          for (const Vec3& q : m2.positions)
-            if ((q - p2.x).squaredNorm() < reach * reach) side += (q - p2.x).dot(c);
-          const bool forward = side != 0 ? side > 0 : c.dot(inward) >= 0;
-          d2 = forward ? c : Vec3(-c);
+      const Vec3 d2 = entry_direction(m2, p2, shared.front(), best_x, dir, np);
+      if (d2.norm() == 0) continue;
+      // Setting off along the seam (within 25°): the partition surface follows the seam there.
+      // Its strips go on with the generators shared across it, without the sheet's others:
+      // the partition plane is no guide along the seam. A generator carried on once more
+      // along a seam the piece already goes on along is taken by that continuation (i10o,
+      // the two lines up the slope that turn along the seam over the hole: their strips onto
+      // the slope face and onto the hole follow it together).
+      const bool along = on_seam && std::abs(d2.dot(best_tangent)) > std::cos(25 * kPi / 180);
+      if (along && once_more) {
+        const auto& kids = net_.streamlines[piece].children;
+        const auto c = std::find_if(kids.begin(), kids.end(), [&](int k) { return net_.streamlines[k].along_seam; });
+        if (c != kids.end()) {
+          auto& a = net_.streamlines[*c].associated;
+          if (!std::count(a.begin(), a.end(), only_generator))
+            a.insert(std::upper_bound(a.begin(), a.end(), only_generator), only_generator);
+          given_.insert(*c);
+          continue;
         }
       }
-      if (d2.norm() == 0) continue;
-      d2.normalize();
-      if (best_e.valid() && best_d <= seam_distance && std::abs(d2.dot(best_tangent)) > std::cos(25 * kPi / 180))
-        ++net_.seam_runs;
       const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
       net_.streamlines[piece].children.push_back(id);
       net_.streamlines[id].associated = shared;
-      if (np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
+      net_.streamlines[id].along_seam = along;
+      if (!along && np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
       crossings_[s2.value].emplace_back(p2.x, id);
       push_point_raw(id, best_x, seam_r);
       push_point(id, p2);
@@ -1263,6 +1332,7 @@ class Tracer {
   std::deque<Seed> queue_;
   std::vector<double> room_;  ///< per singularity line: distance to the nearest other Type-2 point of its surface
   std::vector<std::pair<int, int>> retraced_;  ///< (piece, the piece whose line it takes in reverse)
+  std::set<int> given_;  ///< pieces along a seam given a generator carried on in this closing round
   std::map<int, std::vector<std::pair<Vec3, int>>> crossings_;  ///< per surface: where pieces entered it
   static constexpr int kMaxGenerations = 64;
   std::vector<std::vector<int>> triangles_;                ///< per piece, per point: its triangle (-1 unknown)

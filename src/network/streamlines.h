@@ -47,6 +47,10 @@ struct Streamline {
   LineEnd end = LineEnd::Open;
   int end_target = -1;             ///< see LineEnd
   std::vector<int> children;       ///< pieces continuing it (end == MedialEdge)
+  /// It went on along the seam it crossed (within 25°): its strips follow the seam, onto the
+  /// generators every piece arriving there shared with the sheets along it; it is not closed
+  /// onto its sheet's other generator.
+  bool along_seam = false;
   std::string why;                 ///< end == Open: why it could not go on
   double length() const;
 };
@@ -102,10 +106,6 @@ struct LineNetwork {
   /// Type-2 points whose separatrices were not all found as zero crossings of the field
   /// (their streamlines then start at even angles from the one found).
   int fallback_seeds = 0;
-  /// Continuations that set off along the seam they cross (within 25° of it): the partition
-  /// plane of the piece arriving there is tangent to the seam, and its strip runs along it.
-  /// None on the models whose partition surfaces close; i10o, s10o and s14o have some.
-  int seam_runs = 0;
   /// Per singularity line: the partition id of each of its touching generators (Type-1 lines
   /// carried by a medial edge: the partition surface from the line towards that generator).
   std::vector<std::vector<std::pair<int, int>>> line_partitions;  ///< (generator, partition)

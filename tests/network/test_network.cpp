@@ -286,9 +286,11 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
 // and 6 since a continuation takes the side of the seam where its sheet's mesh lies: on i10o
 // two continuations now run elsewhere and end near a convex edge, their last point one radius
 // from it; s10o 15 since closed pieces go on across seams onto the generator that closed them,
-// which took its open border from 2.09 to 1.60 diagonals).
+// which took its open border from 2.09 to 1.60 diagonals; i10o 4 since the pieces along the
+// seam over its hole lie on it: traced on its sheet, 35 of their feet on the slope face
+// across the seam were off).
 TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
-  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 15}, {"i10o_simp.step", 6}};
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 15}, {"i10o_simp.step", 4}};
   for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
     const auto& net = c.run.network;
@@ -329,10 +331,11 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // the seams where one smooth sheet changes generator without a medial edge; then s10o 0.86
 // and 4, s14o 1 crossing, i10o 0.088 once two pieces on one medial line stopped both being
 // projected onto the same generators: i10o's 0.004 had counted two strips in one place as
-// closing each other's ends).
+// closing each other's ends; i10o 0 and 0 since pieces that set off along a seam keep to the
+// generators shared across it and take those carried on along it, see NetworkSeams).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 1}}, {"i10o_simp.step", {0.088, 0}}};
+      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 1}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -454,6 +457,38 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
     EXPECT_GT(merged, 0) << model;
     EXPECT_EQ(apart, 0) << model;
   }
+}
+
+// A continuation that sets off along the seam it crosses (within 25°) carries the partition
+// surface along the seam. On i10o the two lines up the slope face x–z turn along the seam over
+// the hole, where the ball touches both slope faces and the hole: the piece along it keeps the
+// hole (shared across the seam) and takes the slope face carried on along it in the closing
+// round, so that its strips follow the arriving ones'. It used to take the other slope face
+// too (the sheet's other generator, for closing): a strip 18 units long whose two ends
+// nothing covered, i10o's whole open border (0.088 diagonals). Its partition surfaces close
+// now, with no crossing.
+TEST(NetworkSeams, PiecesAlongASeamFollowItTogether) {
+  const auto& c = network_run(test::model_path("hexme/i10o_simp.step"));
+  const auto& net = c.run.network;
+  const auto& mo = c.run.fields.medial.medial;
+  EXPECT_EQ(c.run.partition.open.length, 0);
+  EXPECT_EQ(c.run.partition.crossings.size(), 0u);
+  int along = 0, together = 0;
+  for (const auto& s : net.streamlines) {
+    if (!s.along_seam) continue;
+    ++along;
+    // Onto generators the ball touches at its start (the seam point), not onto its sheet's
+    // other generator unless touched there.
+    const auto& start = s.polyline.front();
+    for (int g : s.associated) {
+      const auto foot = network::closest_on_generator(mo.generators[g], c.run.fields.medial.boundary, *c.exact, start);
+      ASSERT_TRUE(foot.has_value());
+      EXPECT_NEAR((*foot - start).norm(), s.radius.front(), 0.05 * s.radius.front() + mo.spacing);
+    }
+    together += s.associated.size() >= 2;
+  }
+  EXPECT_GT(along, 0);
+  EXPECT_GT(together, 0);  // the hole and the slope face it was carried on onto
 }
 
 // Type-1 lines entering a surface (i10o: where the two carried lines along the rib's foot
@@ -766,9 +801,12 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
     EXPECT_EQ(open.length, 0) << in << ": surface " << open.worst_surface << " ends " << open.worst << " inside at "
                               << open.worst_at.transpose();
   }
-  // Nor does any continuation set off along the seam it crosses (the three HexMe models that
-  // do, i10o, s10o and s14o, are the ones whose partition surfaces do not close).
-  for (const auto& in : inputs) EXPECT_EQ(network_run(in).run.network.seam_runs, 0) << in;
+  // Nor does any continuation set off along the seam it crosses (only i10o, s10o and s14o have
+  // such: see NetworkSeams.PiecesAlongASeamFollowItTogether).
+  for (const auto& in : inputs) {
+    const auto& pieces = network_run(in).run.network.streamlines;
+    EXPECT_EQ(std::count_if(pieces.begin(), pieces.end(), [](const auto& p) { return p.along_seam; }), 0) << in;
+  }
   // None of those but the flip prism (below) needed a closing strip (a piece projected onto its
   // sheet's second generator because nothing else went on from its medial line).
   for (const auto& in : inputs) {
