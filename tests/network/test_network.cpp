@@ -489,6 +489,14 @@ TEST(NetworkSeams, PiecesAlongASeamFollowItTogether) {
   }
   EXPECT_GT(along, 0);
   EXPECT_GT(together, 0);  // the hole and the slope face it was carried on onto
+  // Not one sampling's luck (seeds 2–4 close too; seed 2 tested).
+  app::NetworkOptions opt;
+  opt.fields.medial.check_stride = 50;
+  opt.fields.medial.medial.seed = 2;
+  const auto other = app::run_network(test::model_path("hexme/i10o_simp.step"), opt, {});
+  EXPECT_EQ(other.network.dangling, 0);
+  EXPECT_EQ(other.partition.open.length, 0);
+  EXPECT_TRUE(other.partition.crossings.empty());
 }
 
 // Type-1 lines entering a surface (i10o: where the two carried lines along the rib's foot
