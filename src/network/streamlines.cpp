@@ -38,6 +38,19 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+/// Adds g to the generator list v (in order); false if it was there already.
+bool add_generator(std::vector<int>& v, int g) {
+  if (std::count(v.begin(), v.end(), g)) return false;
+  v.insert(std::upper_bound(v.begin(), v.end(), g), g);
+  return true;
+}
+
+/// `to` takes `from`'s line in reverse (a piece that retraces another).
+void take_reversed(Streamline& to, const Streamline& from) {
+  to.polyline.assign(from.polyline.rbegin(), from.polyline.rend());
+  to.radius.assign(from.radius.rbegin(), from.radius.rend());
+}
+
 /// Points of the traced pieces, per surface, in a uniform hash grid (for joins).
 class PointGrid {
  public:
@@ -143,9 +156,7 @@ class Tracer {
       for (const bool along : {false, true})
         for (const auto& [piece, g] : closings) {
           if (net_.streamlines[piece].along_seam != along || (along && given_.count(piece))) continue;
-          auto& assoc = net_.streamlines[piece].associated;
-          if (std::count(assoc.begin(), assoc.end(), g)) continue;
-          assoc.insert(std::upper_bound(assoc.begin(), assoc.end(), g), g);
+          if (!add_generator(net_.streamlines[piece].associated, g)) continue;
           net_.closed.emplace_back(piece, g);
           if (net_.streamlines[piece].end == LineEnd::MedialEdge) carry_on(piece, g);
         }
@@ -498,8 +509,7 @@ class Tracer {
       auto& b = net_.streamlines[retraced_[k].second];
       b.polyline.back() = a.polyline.front();
       b.radius.back() = a.radius.front();
-      a.polyline.assign(b.polyline.rbegin(), b.polyline.rend());
-      a.radius.assign(b.radius.rbegin(), b.radius.rend());
+      take_reversed(a, b);
     }
   }
 
@@ -531,10 +541,7 @@ class Tracer {
     for (const auto& [a, b] : retraced_) {
       const bool from_b = snapped.count(b) > 0;
       if (!from_b && !snapped.count(a)) continue;
-      const auto& src = net_.streamlines[from_b ? b : a];
-      auto& dst = net_.streamlines[from_b ? a : b];
-      dst.polyline.assign(src.polyline.rbegin(), src.polyline.rend());
-      dst.radius.assign(src.radius.rbegin(), src.radius.rend());
+      take_reversed(net_.streamlines[from_b ? a : b], net_.streamlines[from_b ? b : a]);
     }
   }
 
@@ -1107,9 +1114,7 @@ class Tracer {
         const auto& kids = net_.streamlines[piece].children;
         const auto c = std::find_if(kids.begin(), kids.end(), [&](int k) { return net_.streamlines[k].along_seam; });
         if (c != kids.end()) {
-          auto& a = net_.streamlines[*c].associated;
-          if (!std::count(a.begin(), a.end(), only_generator))
-            a.insert(std::upper_bound(a.begin(), a.end(), only_generator), only_generator);
+          add_generator(net_.streamlines[*c].associated, only_generator);
           given_.insert(*c);
           continue;
         }
