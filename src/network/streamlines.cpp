@@ -1086,11 +1086,17 @@ class Tracer {
       // Crossing where a piece already crossed into s2 (a trace looping around a junction, or
       // two reaching the same seam point) joins that piece instead of tracing it again. Carried
       // on once more, only at the same point: another piece that entered a little way along
-      // the seam has its own end segments there, not this one's.
+      // the seam has its own end segments there, not this one's. So too for a piece of another
+      // partition surface that entered across another medial edge (s14o: two seams meet near
+      // the cube's centre): joined to it, this piece's strips would stop at its seam.
       const double near = once_more ? m2.mean_edge : std::max(params_.join_distance * r, m2.mean_edge);
+      const int seam = net_.streamlines[piece].end_target;
       int again = -1;
-      for (const auto& [x0, q] : crossings_[s2.value])
-        if ((x0 - p2.x).norm() < near) again = q;
+      for (const auto& c : crossings_[s2.value]) {
+        const bool elsewhere = c.seam >= 0 && seam >= 0 && c.seam != seam &&
+                               net_.streamlines[c.piece].partition != net_.streamlines[piece].partition;
+        if ((c.x - p2.x).norm() < (elsewhere ? m2.mean_edge : near)) again = c.piece;
+      }
       if (again >= 0) {
         joined_to = again;
         continue;
@@ -1124,7 +1130,7 @@ class Tracer {
       net_.streamlines[id].associated = shared;
       net_.streamlines[id].along_seam = along;
       if (!along && np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
-      crossings_[s2.value].emplace_back(p2.x, id);
+      crossings_[s2.value].push_back({p2.x, id, seam});
       push_point_raw(id, best_x, seam_r);
       push_point(id, p2);
       // Go on from a little way in (on the border, and at corners, the triangle is ambiguous),
@@ -1338,7 +1344,12 @@ class Tracer {
   std::vector<double> room_;  ///< per singularity line: distance to the nearest other Type-2 point of its surface
   std::vector<std::pair<int, int>> retraced_;  ///< (piece, the piece whose line it takes in reverse)
   std::set<int> given_;  ///< pieces along a seam given a generator carried on in this closing round
-  std::map<int, std::vector<std::pair<Vec3, int>>> crossings_;  ///< per surface: where pieces entered it
+  struct Entry {
+    Vec3 x;        ///< where the piece entered the surface
+    int piece;     ///< the piece
+    int seam;      ///< the medial edge it came across (-1: none)
+  };
+  std::map<int, std::vector<Entry>> crossings_;  ///< per surface: where pieces entered it
   static constexpr int kMaxGenerations = 64;
   std::vector<std::vector<int>> triangles_;                ///< per piece, per point: its triangle (-1 unknown)
   LineNetwork net_;

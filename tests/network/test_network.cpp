@@ -332,10 +332,13 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // and 4, s14o 1 crossing, i10o 0.088 once two pieces on one medial line stopped both being
 // projected onto the same generators: i10o's 0.004 had counted two strips in one place as
 // closing each other's ends; i10o 0 and 0 since pieces that set off along a seam keep to the
-// generators shared across it and take those carried on along it, see NetworkSeams).
+// generators shared across it and take those carried on along it, see NetworkSeams; s14o 0
+// and 1 since a piece reaching a seam is no longer joined to one of another partition surface
+// that entered the next sheet across another medial edge nearby: three such joins near the
+// cube's centre had left strips stopping at their seams).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0.84, 1}}, {"i10o_simp.step", {0, 0}}};
+      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 1}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
