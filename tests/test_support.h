@@ -16,7 +16,8 @@ inline std::vector<std::string> builtin_specs() {
   return {"builtin:box",        "builtin:long_prism", "builtin:short_prism", "builtin:plate_holes",
           "builtin:half_disc",  "builtin:disc",       "builtin:block_hole",  "builtin:l_bracket",
           "builtin:plate_boss", "builtin:long_prism:n=5", "builtin:short_prism:n=5", "builtin:flip_prism",
-          "builtin:disc_boss",  "builtin:plate_cyl_boss", "builtin:short_prism:n=6"};
+          "builtin:disc_boss",  "builtin:plate_cyl_boss", "builtin:short_prism:n=6",
+          "builtin:long_prism:n=6"};
 }
 
 /// HexMe models whose medial object is generic (no finite contact), as files in models/hexme.

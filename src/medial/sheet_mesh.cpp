@@ -297,6 +297,22 @@ class FootprintMap {
   const Chart& chart_;
 };
 
+/// The point of triangle `t` (2D) nearest to x: x itself if inside.
+Eigen::Vector2d closest_in_triangle(const std::array<Eigen::Vector2d, 3>& t, const Eigen::Vector2d& x) {
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+  const double sense = cross(t[1] - t[0], t[2] - t[0]) > 0 ? 1 : -1;
+  bool inside = true;
+  for (int k = 0; k < 3; ++k) inside = inside && sense * cross(t[(k + 1) % 3] - t[k], x - t[k]) >= 0;
+  if (inside) return x;
+  Eigen::Vector2d best = t[0];
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d a = t[k], e = t[(k + 1) % 3] - a;
+    const double u = std::clamp((x - a).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+    if ((a + u * e - x).squaredNorm() < (best - x).squaredNorm()) best = a + u * e;
+  }
+  return best;
+}
+
 /// The face generator across a convex edge of face A that passes through q (within 1e-9 of
 /// the diagonal), or -1. At such a point the ball tangent to A has radius 0 and belongs to
 /// the sheet between A and that face; growing a ball there would skip the face (it is met at
@@ -498,6 +514,7 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
         const auto c01 = cut(v[0], v[1]).q, c12 = cut(v[1], v[2]).q, c20 = cut(v[2], v[0]).q;
         // The junction inside: the footprint of the medial vertex touching all four, if any.
         Eigen::Vector2d centre = (c01 + c12 + c20) / 3;
+        const Eigen::Vector2d centroid = centre;
         double best = 1e300;
         for (const auto& mv : mo.vertices) {
           if (!std::binary_search(mv.generators.begin(), mv.generators.end(), static_cast<int>(ga))) continue;
@@ -509,6 +526,17 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
           const double d = (*f - centre).norm();
           if (d < best && d < 2 * h) best = d, centre = *f;
         }
+        // The three pieces' fans around the junction cover the triangle once only while it lies
+        // inside. A footprint over half an edge outside lies in a neighbouring triangle, and the
+        // fans would cover part of that one's pieces again, one turned over (the hexagonal
+        // prism's axis end, where the label switches fall on one line: fans of 421° and two
+        // sheets failing Poincaré–Hopf): take the triangle's nearest point, a little way in.
+        // Nearer, the sliver turned over is thin and the sheet still reaches the medial vertex,
+        // where streamlines start (pulling those in too moved the triangular prism's end
+        // streamline by 0.05 and cost its mesh 0.2 in minimum scaled Jacobian).
+        const std::array<Eigen::Vector2d, 3> corner{m.points[v[0]], m.points[v[1]], m.points[v[2]]};
+        if (const auto in = closest_in_triangle(corner, centre); (in - centre).norm() > 0.5 * h)
+          centre = in + 0.1 * (centroid - in);
         pieces[l[0]].push_back({m.points[v[0]], c01, centre, c20});
         pieces[l[1]].push_back({m.points[v[1]], c12, centre, c01});
         pieces[l[2]].push_back({m.points[v[2]], c20, centre, c12});

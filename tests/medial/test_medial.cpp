@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <functional>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -414,6 +416,71 @@ TEST_P(BuiltinInvariants, RemeshedSheetBordersMeetSomething) {
   const bool boss = GetParam() == "builtin:plate_boss" || GetParam() == "builtin:disc_boss";
   expect_sheet_borders_meet(GetParam(), boss ? 2.5 : 1.5);
 }
+
+// The fan of triangles around a vertex of a re-meshed sheet covers it once: a fan along the
+// border at most 360°, one all round not much more (a saddle of these sheets adds up to ~1.2°;
+// a triangle covered twice adds its whole angle), each fan of a pinch vertex on its own. Where three footprints met
+// in one triangle and the medial vertex's footprint lay outside it (the hexagonal prism's
+// axis end, where the label switches fall on one line), the pieces' fans around it had
+// overlapped, one triangle turned over: 421–425° at a border vertex, and two sheets failed
+// Poincaré–Hopf by a turn.
+namespace {
+int overlapping_fans(const MedialObject& mo, double* worst) {
+  int count = 0;
+  for (const auto& s : mo.surfaces) {
+    if (!s.remeshed) continue;
+    std::map<int, std::vector<int>> around;  // vertex → its triangles
+    for (size_t t = 0; t < s.triangles.size(); ++t)
+      for (int k : s.triangles[t]) around[k].push_back(static_cast<int>(t));
+    for (const auto& [v, tris] : around) {
+      // Fans: the vertex's triangles connected through edges at v.
+      std::vector<int> fan(tris.size());
+      std::iota(fan.begin(), fan.end(), 0);
+      std::function<int(int)> find = [&](int x) { return fan[x] == x ? x : fan[x] = find(fan[x]); };
+      for (size_t a = 0; a < tris.size(); ++a)
+        for (size_t b = a + 1; b < tris.size(); ++b) {
+          int shared = 0;
+          for (int x : s.triangles[tris[a]])
+            shared += x != v && std::count(s.triangles[tris[b]].begin(), s.triangles[tris[b]].end(), x) > 0;
+          if (shared) fan[find(static_cast<int>(a))] = find(static_cast<int>(b));
+        }
+      std::map<int, double> angle;
+      std::map<std::pair<int, int>, int> spokes;  // (fan, other end of an edge at v) → triangles
+      for (size_t a = 0; a < tris.size(); ++a) {
+        const auto& t = s.triangles[tris[a]];
+        const int k = static_cast<int>(std::find(t.begin(), t.end(), v) - t.begin());
+        ++spokes[{find(static_cast<int>(a)), t[(k + 1) % 3]}];
+        ++spokes[{find(static_cast<int>(a)), t[(k + 2) % 3]}];
+        const Vec3& p = mo.points[s.points[v]].position;
+        const Vec3 e1 = mo.points[s.points[t[(k + 1) % 3]]].position - p;
+        const Vec3 e2 = mo.points[s.points[t[(k + 2) % 3]]].position - p;
+        angle[find(static_cast<int>(a))] +=
+            std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0)) * 180 / M_PI;
+      }
+      for (const auto& [f, deg] : angle) {
+        bool border = false;
+        for (const auto& [key, n] : spokes) border = border || (key.first == f && n == 1);
+        *worst = std::max(*worst, deg);
+        count += deg > (border ? 361 : 375);
+      }
+    }
+  }
+  return count;
+}
+
+void expect_fans_do_not_overlap(const std::string& input) {
+  double worst = 0;
+  const int n = overlapping_fans(medial_run(input).medial, &worst);
+  std::cout << input << ": widest fan " << worst << " degrees\n";
+  EXPECT_EQ(n, 0) << "fans over 360 degrees; widest " << worst;
+}
+
+}  // namespace
+
+TEST_P(HexMeInvariants, RemeshedSheetFansCoverTheirVertexOnce) {
+  expect_fans_do_not_overlap(test::model_path("hexme/" + GetParam()));
+}
+TEST_P(BuiltinInvariants, RemeshedSheetFansCoverTheirVertexOnce) { expect_fans_do_not_overlap(GetParam()); }
 
 // The grid that joins sheet strips must report exactly the pairs closer than its cell size,
 // each once: checked against all pairs, on clustered points (many per cell, as on a thin
