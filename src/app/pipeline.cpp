@@ -267,6 +267,7 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                     {"missing_feet", run.partition.missing_feet},
                     {"off_feet", run.partition.off_feet},
                     {"closing_strips", run.partition.closing_strips},
+                    {"same_line_pieces", run.partition.same_line.size()},
                     {"crossing_pairs", run.partition.crossings.size()},
                     {"faces", run.partition_faces.size()},
                     {"planar_faces", run.partition_faces.planar()},

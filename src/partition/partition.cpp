@@ -321,6 +321,43 @@ int retraced_twin(const network::LineNetwork& net, int piece) {
   return a.polyline.front() == b.polyline.back() && a.polyline.back() == b.polyline.front() ? a.end_target : -1;
 }
 
+/// An earlier piece that `piece` runs along all the way, or -1: on the same surface, both joined
+/// to the same piece, every point of this one within a third of its ball radius of the other's
+/// line (the network's join distance, paper r/3). Next to a seam, the separatrices of a singular
+/// point may all run into the piece that entered its sheet there at once (s14o: four of one
+/// point's five, within 30° of each other): one line traced several times.
+int traced_before(const network::LineNetwork& net, int piece) {
+  const auto& a = net.streamlines[piece];
+  if (a.end != network::LineEnd::Streamline || a.end_target < 0 || a.polyline.size() < 2) return -1;
+  auto distance_to_line = [](const Vec3& x, const std::vector<Vec3>& line) {
+    double d = 1e300;
+    for (size_t k = 0; k + 1 < line.size(); ++k) {
+      const Vec3 e = line[k + 1] - line[k];
+      const double t = std::clamp((x - line[k]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+      d = std::min(d, (line[k] + t * e - x).norm());
+    }
+    return d;
+  };
+  for (int j = 0; j < piece; ++j) {
+    const auto& b = net.streamlines[j];
+    if (b.surface != a.surface || b.end != network::LineEnd::Streamline || b.end_target != a.end_target ||
+        b.polyline.size() < 2)
+      continue;
+    bool along = true;
+    for (size_t k = 0; k < a.polyline.size() && along; ++k)
+      along = distance_to_line(a.polyline[k], b.polyline) <= a.radius[k] / 3;
+    if (along) return j;
+  }
+  return -1;
+}
+
+/// The earlier piece on the medial line of `piece` (its retraced twin, or one it runs along all
+/// the way), or -1.
+int earlier_on_its_line(const network::LineNetwork& net, int piece) {
+  const int twin = retraced_twin(net, piece);
+  return twin >= 0 && twin < piece ? twin : traced_before(net, piece);
+}
+
 void project_network(const medial::MedialObject& mo, const network::Singularities& sing,
                      const network::LineNetwork& net, const geometry::BoundaryModel& model,
                      const geometry::ExactGeometry& exact, Projector& projector) {
@@ -332,11 +369,11 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
-    const int twin = retraced_twin(net, static_cast<int>(i));
+    const int twin = earlier_on_its_line(net, static_cast<int>(i));
     for (int g : sl.associated) {
       // Of two pieces on one medial line, the later one's strips onto the generators the
       // earlier one has would lie on the earlier one's: two partition faces in one place.
-      if (twin >= 0 && twin < static_cast<int>(i)) {
+      if (twin >= 0) {
         const auto& ta = net.streamlines[twin].associated;
         if (std::count(ta.begin(), ta.end(), g)) continue;
       }
@@ -408,6 +445,9 @@ Projected projected_network(const medial::MedialObject& mo, const network::Singu
   for (int i = 0; i < net.partitions; ++i) out.partition.surfaces[i].id = i;
   Projector projector(mo, net, model, exact, out);
   project_network(mo, sing, net, model, exact, projector);
+  for (size_t i = 0; i < net.streamlines.size(); ++i)
+    if (const int j = earlier_on_its_line(net, static_cast<int>(i)); j >= 0)
+      out.partition.same_line.emplace_back(static_cast<int>(i), j);
   return out;
 }
 

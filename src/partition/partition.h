@@ -55,6 +55,11 @@ struct Partition {
   /// boundary, the nearest point of a curved face can jump to its far side). Left out of that
   /// boundary line and strip, which would otherwise flap across the solid.
   int off_feet = 0;
+  /// Pieces on the medial line of an earlier one (its retraced twin, or a piece joined to the
+  /// same one that runs along it all the way, within r/3): (piece, earlier piece). Their strips
+  /// onto the earlier one's generators are left out, so a partition surface made of such
+  /// pieces alone is empty.
+  std::vector<std::pair<int, int>> same_line;
   /// Strips added to close a partition surface: a piece projected onto one of its sheet's two
   /// generators, whose medial line no other strip went on from, also projected onto the other
   /// (those the network closed itself, LineNetwork::closed, and those closed here).

@@ -257,10 +257,15 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
     if (p >= static_cast<int>(part.surfaces.size())) continue;
     const auto& root_pieces = part.surfaces[p];
     // A root that joined another line at once (the separatrix between two singular points,
-    // traced from the other end) has no surface of its own.
+    // traced from the other end) has no surface of its own, nor have pieces on an earlier
+    // one's medial line.
+    std::set<int> on_earlier_line;
+    for (const auto& [piece, earlier] : part.same_line) on_earlier_line.insert(piece);
     bool only_stubs = true;
-    for (const auto& s : net.streamlines)
-      if (s.partition == p && s.length() > mo.spacing) only_stubs = false;
+    for (size_t i = 0; i < net.streamlines.size(); ++i) {
+      const auto& s = net.streamlines[i];
+      if (s.partition == p && s.length() > mo.spacing && !on_earlier_line.count(static_cast<int>(i))) only_stubs = false;
+    }
     if (only_stubs) continue;
     EXPECT_GT(root_pieces.area, 0) << "partition " << p;
   }
@@ -335,10 +340,12 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // generators shared across it and take those carried on along it, see NetworkSeams; s14o 0
 // and 1 since a piece reaching a seam is no longer joined to one of another partition surface
 // that entered the next sheet across another medial edge nearby: three such joins near the
-// cube's centre had left strips stopping at their seams).
+// cube's centre had left strips stopping at their seams; s14o 0 and 0 since a piece that runs
+// along an earlier one all the way, both joined to the same piece, adds no strips where that
+// one has them: four of a singular point's five separatrices next to a seam ran into one piece).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 1}}, {"i10o_simp.step", {0, 0}}};
+      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
