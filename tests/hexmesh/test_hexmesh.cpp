@@ -134,7 +134,12 @@ TEST(HexMeshKnownGaps, ModelsNotDecomposedYetSayWhy) {
       // No partition surface since its three singular points on sheet borders were dropped
       // (they crossed each other): the cut along the dome's concave circle leaves the cube with
       // a hole in its top face and the dome, neither a block.
-      {test::model_path("hexme/s05o_cube_sphere.step"), "decompose: region 0 is not a block"}};
+      {test::model_path("hexme/s05o_cube_sphere.step"), "decompose: region 0 is not a block"},
+      // Its partition surfaces close with no crossing since session 16, but they come from two
+      // positive Type-2 points on two of the three sheets its 3-fold symmetry makes alike (noise
+      // of the field next to the cluster of medial vertices at the cube's centre): of the 6
+      // regions none is a block.
+      {test::model_path("hexme/s14o_cube_corner_sub_sphere.step"), "decompose: region 0 is not a block"}};
   for (const auto& [input, why] : gaps) {
     const auto& run = pipeline_run(input, false);
     EXPECT_EQ(run.failure.rfind(why, 0), 0u) << input << ": " << run.failure;
