@@ -358,9 +358,10 @@ int earlier_on_its_line(const network::LineNetwork& net, int piece) {
   return twin >= 0 && twin < piece ? twin : traced_before(net, piece);
 }
 
+/// `earlier`: per piece, the earlier piece on its medial line (earlier_on_its_line), or -1.
 void project_network(const medial::MedialObject& mo, const network::Singularities& sing,
                      const network::LineNetwork& net, const geometry::BoundaryModel& model,
-                     const geometry::ExactGeometry& exact, Projector& projector) {
+                     const geometry::ExactGeometry& exact, const std::vector<int>& earlier, Projector& projector) {
   const auto seams = seam_feet(mo, net, model, exact);
   auto seam = [&](int piece, int g, int end) -> std::optional<Vec3> {
     const auto it = seams.find({piece, g, end});
@@ -369,7 +370,7 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
-    const int twin = earlier_on_its_line(net, static_cast<int>(i));
+    const int twin = earlier[i];
     for (int g : sl.associated) {
       // Of two pieces on one medial line, the later one's strips onto the generators the
       // earlier one has would lie on the earlier one's: two partition faces in one place.
@@ -443,11 +444,12 @@ Projected projected_network(const medial::MedialObject& mo, const network::Singu
   Projected out;
   out.partition.surfaces.resize(net.partitions);
   for (int i = 0; i < net.partitions; ++i) out.partition.surfaces[i].id = i;
-  Projector projector(mo, net, model, exact, out);
-  project_network(mo, sing, net, model, exact, projector);
+  std::vector<int> earlier(net.streamlines.size(), -1);
   for (size_t i = 0; i < net.streamlines.size(); ++i)
-    if (const int j = earlier_on_its_line(net, static_cast<int>(i)); j >= 0)
-      out.partition.same_line.emplace_back(static_cast<int>(i), j);
+    if ((earlier[i] = earlier_on_its_line(net, static_cast<int>(i))) >= 0)
+      out.partition.same_line.emplace_back(static_cast<int>(i), earlier[i]);
+  Projector projector(mo, net, model, exact, out);
+  project_network(mo, sing, net, model, exact, earlier, projector);
   return out;
 }
 
