@@ -232,6 +232,8 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
     ends[network::to_string(s.end)] = ends.value(network::to_string(s.end), 0) + 1;
     roots += s.parent < 0;
   }
+  size_t sheet_partitions = 0;
+  for (const auto& sheets : net.sheet_partitions) sheet_partitions += sheets.size();
   nlohmann::json open = nlohmann::json::object();
   for (const auto& s : net.streamlines)
     if (s.end == network::LineEnd::Open) open[s.why] = open.value(s.why, 0) + 1;
@@ -244,6 +246,9 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                   {"seam_runs", std::count_if(net.streamlines.begin(), net.streamlines.end(),
                                               [](const auto& p) { return p.along_seam; })},
                   {"closed", net.closed.size()},
+                  {"sheet_partitions", sheet_partitions},
+                  {"edge_pieces", std::count_if(net.streamlines.begin(), net.streamlines.end(),
+                                                [](const auto& p) { return p.edge >= 0; })},
                   {"ends", ends}};
 
   Stopwatch t_part;
@@ -267,6 +272,7 @@ NetworkRun run_network(FieldsRun fields, const NetworkOptions& options, const Co
                     {"missing_feet", run.partition.missing_feet},
                     {"off_feet", run.partition.off_feet},
                     {"closing_strips", run.partition.closing_strips},
+                    {"sheet_surfaces", run.partition.sheet_surfaces},
                     {"same_line_pieces", run.partition.same_line.size()},
                     {"crossing_pairs", run.partition.crossings.size()},
                     {"faces", run.partition_faces.size()},

@@ -12,7 +12,8 @@ std::vector<std::int64_t> append_polyline(Grid& g, const std::vector<Eigen::Vect
 
 Grid network_grid(const network::Singularities& sing, const network::LineNetwork& net) {
   Grid g;
-  for (const char* name : {"kind", "type", "sign", "surface_id", "end", "partition", "piece", "parent", "line", "along_seam", "end_target"})
+  for (const char* name : {"kind", "type", "sign", "surface_id", "end", "partition", "piece", "parent", "line", "along_seam", "end_target",
+                           "along_edge"})
     g.cell_data.push_back({name, 1, {}, true});
   auto data = [&](std::initializer_list<double> v) {
     int k = 0;
@@ -23,7 +24,7 @@ Grid network_grid(const network::Singularities& sing, const network::LineNetwork
     if (l.polyline.size() < 2) continue;
     g.add_cell(VtkCell::PolyLine, append_polyline(g, l.polyline));
     data({0, static_cast<double>(l.type), l.positive() ? 1.0 : -1.0, static_cast<double>(l.surface.value), -1, -1, -1, -1,
-          static_cast<double>(i), 0, -1});
+          static_cast<double>(i), 0, -1, -1});
   }
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& s = net.streamlines[i];
@@ -33,7 +34,7 @@ Grid network_grid(const network::Singularities& sing, const network::LineNetwork
     data({1, 0, positive ? 1.0 : -1.0, static_cast<double>(s.surface.value), static_cast<double>(s.end),
           static_cast<double>(s.partition), static_cast<double>(i), static_cast<double>(s.parent),
           static_cast<double>(s.singularity), s.along_seam ? 1.0 : 0.0,
-          static_cast<double>(s.end_target)});
+          static_cast<double>(s.end_target), static_cast<double>(s.edge)});
   }
   return g;
 }

@@ -134,6 +134,7 @@ class Tracer {
     net_.roots.assign(sing_.lines.size(), {});
     net_.seeded_ends.assign(sing_.lines.size(), 0);
     net_.line_partitions.assign(sing_.lines.size(), {});
+    net_.sheet_partitions.assign(sing_.lines.size(), {});
     for (size_t l = 0; l < sing_.lines.size(); ++l) {
       const auto& line = sing_.lines[l];
       if (line.type == SingularityType::Type2)
@@ -422,6 +423,8 @@ class Tracer {
         parts.emplace_back(it->second, net_.partitions++);
     }
     net_.line_partitions[l] = parts;
+    auto& sheets = net_.sheet_partitions[l];
+    sheets = sheet_partitions(line, mo_.points[mid_point].position, static_cast<int>(parts.size()));
     const std::set<MedialSurfaceId> own(e.surfaces.begin(), e.surfaces.end());
     for (int side = 0; side < 2; ++side) {
       const Vec3 end = side == 0 ? line.polyline.front() : line.polyline.back();
@@ -435,7 +438,20 @@ class Tracer {
         if (d < vd) vd = d, vid = v;
       }
       if (!vid.valid() || vd > 4 * mo_.spacing) {  // ends on the boundary, or enters a surface
+        const size_t first = net_.streamlines.size();
         seed_transition(l, parts, end, inner);
+        // The sheet partitions are bounded there by the line entering one of them, or by the
+        // streamline just started across it. That one goes to both faces of its sheet: the
+        // regions on either side of the sheet end at the cut through the section there.
+        const SingularityLine* entering = type1_ending_at(end, true);
+        for (auto& sp : sheets) {
+          if (entering && entering->surface == sp.surface) sp.line[side] = static_cast<int>(entering - sing_.lines.data());
+          for (size_t k = first; k < net_.streamlines.size(); ++k)
+            if (net_.streamlines[k].surface == sp.surface) sp.piece[side] = static_cast<int>(k);
+          if (sp.piece[side] >= 0)
+            for (int g : generators(sp.surface))
+              if (g >= 0) add_generator(net_.streamlines[sp.piece[side]].associated, g);
+        }
         continue;
       }
       const Vec3 vpos = mo_.points[mo_.vertices[vid.index()].point].position;
@@ -486,7 +502,91 @@ class Tracer {
         chosen.piece = id;
         queue_.push_back(chosen);
       }
+      for (auto& sp : sheets)
+        if ((sp.piece[side] = seed_along_edge(l, sp, vid, line.edge)) >= 0) net_.roots[l].push_back(sp.piece[side]);
     }
+  }
+
+  /// The sheets of carried line `line`'s medial edge that are partition surfaces themselves
+  /// (SheetPartition): as many as its valence (4 − index) exceeds its `touching` generators,
+  /// those whose two touching vectors at x lie farthest apart (over 90°), each with a new
+  /// partition id.
+  std::vector<SheetPartition> sheet_partitions(const SingularityLine& line, const Vec3& x, int touching) {
+    const int extra = 4 - line.index - touching;
+    if (extra <= 0) return {};
+    std::vector<std::pair<double, MedialSurfaceId>> gaps;
+    for (MedialSurfaceId s : mo_.edges[line.edge.index()].surfaces) {
+      const auto gs = generators(s);
+      if (gs[0] < 0 || gs[1] < 0) continue;
+      const auto t0 = touch_to(gs[0], x), t1 = touch_to(gs[1], x);
+      if (!t0 || !t1 || t0->norm() == 0 || t1->norm() == 0) continue;
+      gaps.emplace_back(std::acos(std::clamp(t0->normalized().dot(t1->normalized()), -1.0, 1.0)), s);
+    }
+    std::sort(gaps.begin(), gaps.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<SheetPartition> out;
+    for (size_t k = 0; k < gaps.size() && static_cast<int>(k) < extra && gaps[k].first > kPi / 2; ++k) {
+      SheetPartition sp;
+      sp.surface = gaps[k].second;
+      sp.partition = net_.partitions++;
+      out.push_back(sp);
+    }
+    return out;
+  }
+
+  /// The root bounding sheet partition `sp` at medial vertex v: along the sheet's medial edge
+  /// there other than the line's own (`own`) to where it meets the boundary (a convex corner of
+  /// the solid), projected onto that edge's generators the sheet lacks (the face across the
+  /// vertex). -1 if the sheet has no such edge, or it runs into another medial vertex.
+  int seed_along_edge(int l, const SheetPartition& sp, MedialVertexId v, MedialEdgeId own) {
+    const auto gs = generators(sp.surface);
+    for (MedialEdgeId ve : mo_.vertices[v.index()].edges) {
+      const auto& ed = mo_.edges[ve.index()];
+      if (ve == own || std::find(ed.surfaces.begin(), ed.surfaces.end(), sp.surface) == ed.surfaces.end()) continue;
+      const bool forward = ed.ends[0] == v;
+      if ((!forward && ed.ends[1] != v) || ed.ends[forward ? 1 : 0].valid() || ed.polyline.size() < 2) continue;
+      std::vector<int> across;
+      for (int g : ed.generators)
+        if (g != gs[0] && g != gs[1]) across.push_back(g);
+      const auto corner = corner_of(ed);
+      if (across.empty() || !corner) continue;
+      const int id = new_piece(l, -1, sp.surface);
+      auto& piece = net_.streamlines[id];
+      piece.partition = sp.partition;
+      piece.associated = across;
+      piece.edge = ve.value;
+      const auto& vp = mo_.points[mo_.vertices[v.index()].point];
+      push_point_raw(id, vp.position, vp.radius);
+      for (size_t k = 0; k < ed.polyline.size(); ++k) {
+        const auto& p = mo_.points[ed.polyline[forward ? k : ed.polyline.size() - 1 - k]];
+        if ((p.position - vp.position).norm() > 1e-9 * model_.diagonal) push_point_raw(id, p.position, p.radius);
+      }
+      push_point_raw(id, *corner, 0);
+      piece.end = LineEnd::Boundary;
+      for (size_t k = 0; k < piece.polyline.size(); ++k)
+        grid_.add(sp.surface, piece.polyline[k], id, piece.radius[k], k);
+      return id;
+    }
+    return -1;
+  }
+
+  /// The corner of the solid where medial edge `ed` (ending on the boundary) meets it: the
+  /// vertex whose faces include every face it touches, nearest to its last points.
+  std::optional<Vec3> corner_of(const medial::MedialEdge& ed) const {
+    std::vector<int> faces;
+    for (int g : ed.generators)
+      if (mo_.generators[g].kind == EntityKind::Face)
+        faces.insert(faces.end(), mo_.generators[g].members.begin(), mo_.generators[g].members.end());
+    const Vec3 a = mo_.points[ed.polyline.front()].position, b = mo_.points[ed.polyline.back()].position;
+    std::optional<Vec3> best;
+    double best_d = 1e300;
+    for (const auto& bv : model_.vertices) {
+      const bool all = std::all_of(faces.begin(), faces.end(), [&](int f) {
+        return std::any_of(bv.faces.begin(), bv.faces.end(), [&](FaceId x) { return x.value == f; });
+      });
+      const double d = std::min((bv.point - a).norm(), (bv.point - b).norm());
+      if (all && d < best_d) best_d = d, best = bv.point;
+    }
+    return best;
   }
 
   /// Traces the queue, then smooths the pieces from `first` on (the earlier ones are smoothed

@@ -1,7 +1,9 @@
 // Stage 5, second half: the line network (paper §6, "Streamlines", "Boundary association",
 // "Local control", "Line network"). From each Type-2 singular point 3 or 5 streamlines follow
 // the cross field of its surface; from each end of a Type-1 line carried by a medial edge,
-// 3 or 5 start on the surfaces around that end, one per touching vector of the line. A trace
+// 3 or 5 start on the surfaces around that end, one per touching vector of the line (and one
+// along the medial edge bounding each sheet that is a partition surface, when the line has
+// fewer touching vectors than partition surfaces: SheetPartition). A trace
 // reaching a medial edge continues into the other surfaces there that share a boundary
 // entity with it (two on a non-degenerate edge), turned so that its partition surface stays
 // smooth; it stops on the boundary (ball radius → 0), at a singularity, or where it comes
@@ -13,6 +15,7 @@
 // entering line that ends on a medial edge is carried on across it like a streamline.
 #pragma once
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -51,6 +54,10 @@ struct Streamline {
   /// generators every piece arriving there shared with the sheets along it; it is not closed
   /// onto its sheet's other generator.
   bool along_seam = false;
+  /// A root run along this medial edge, from a carried line's end (a medial vertex) to the
+  /// boundary: the border there of a sheet partition (LineNetwork::sheet_partitions). -1: traced
+  /// across its surface.
+  int edge = -1;
   std::string why;                 ///< end == Open: why it could not go on
   double length() const;
 };
@@ -85,6 +92,24 @@ struct NetworkParams {
   int closing_rounds = 2;
 };
 
+/// \brief A sheet of a carried Type-1 line's medial edge that is a partition surface itself.
+/// A line whose index asks for more partition surfaces than it has touching generators (a
+/// positive one, 5, on a seam of three) gets the difference from the sheets of its edge whose
+/// two touching vectors lie farthest apart (over 135° the frames flip there, paper §5: such a
+/// sheet bisects a corner under 45°, which no block corner fills). The partition surface is
+/// the sheet between the line and the convex edge it runs to, from the curve bounding it at
+/// one end of the line to the one at the other.
+struct SheetPartition {
+  MedialSurfaceId surface;
+  int partition = -1;
+  /// At the line's first and last point: the piece bounding the sheet there (a root along the
+  /// sheet's other medial edge at a medial vertex, Streamline::edge; or one started across the
+  /// sheet where the line leaves its edge), or -1.
+  std::array<int, 2> piece{-1, -1};
+  /// Or the Type-1 line that enters the sheet there (an index into Singularities::lines), or -1.
+  std::array<int, 2> line{-1, -1};
+};
+
 struct LineNetwork {
   std::vector<Streamline> streamlines;
   /// Per singularity line: its root streamlines (3 or 5 per Type-2 point, per Type-1 end).
@@ -103,6 +128,8 @@ struct LineNetwork {
   };
   std::vector<Crossing> crossings;
   int partitions = 0;     ///< number of partition ids handed out
+  /// Per singularity line: the sheets of its medial edge that are partition surfaces.
+  std::vector<std::vector<SheetPartition>> sheet_partitions;
   /// Type-2 points whose separatrices were not all found as zero crossings of the field
   /// (their streamlines then start at even angles from the one found).
   int fallback_seeds = 0;

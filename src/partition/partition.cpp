@@ -249,6 +249,15 @@ class Projector {
     return kept;
   }
 
+  /// Adds a strip with no boundary line of its own (a sheet partition's) to partition `id`.
+  void add(int id, int singularity, Strip st) {
+    if (id < 0 || id >= net_.partitions) return;
+    auto& ps = out_.partition.surfaces[id];
+    if (ps.singularity < 0) ps.singularity = singularity;
+    add_strip(ps, st.line, st.feet, tiny_);
+    ps.strips.push_back(std::move(st));
+  }
+
   void record(BoundaryLine bl, const std::vector<Vec3>& line_kept) {
     if (bl.points.size() < 2) return;
     if (bl.partition >= 0 && bl.partition < net_.partitions) {
@@ -358,6 +367,72 @@ int earlier_on_its_line(const network::LineNetwork& net, int piece) {
   return twin >= 0 && twin < piece ? twin : traced_before(net, piece);
 }
 
+/// The strip of a sheet partition (network::SheetPartition), or none when it is not bounded at
+/// both ends of its line by a curve running to the boundary. The sheet between the line L and
+/// the convex edge R it runs to is bounded at L's ends by curves C0 and C1, from L's ends to
+/// points E0, E1 of R. It is taken as the ruled strip from the path E0 → C0 → L → C1 → E1 to
+/// R, each point of the path joined to its nearest point of R (kept moving on from E0 towards
+/// E1): on a flat sheet those segments lie in it, and the strip's border is the four curves
+/// themselves, which the neighbouring partition surfaces share.
+std::optional<Strip> sheet_strip(const medial::MedialObject& mo, const network::Singularities& sing,
+                                const network::LineNetwork& net, const geometry::BoundaryModel& model,
+                                const geometry::ExactGeometry& exact, int l, const network::SheetPartition& sp) {
+  const auto& line = sing.lines[l].polyline;
+  if (line.size() < 2) return std::nullopt;
+  std::array<const std::vector<Vec3>*, 2> bound{};
+  for (int side = 0; side < 2; ++side) {
+    const Vec3& end = side == 0 ? line.front() : line.back();
+    const std::vector<Vec3>* c = nullptr;
+    if (sp.piece[side] >= 0 && net.streamlines[sp.piece[side]].end == network::LineEnd::Boundary)
+      c = &net.streamlines[sp.piece[side]].polyline;
+    else if (sp.line[side] >= 0)
+      c = &sing.lines[sp.line[side]].polyline;
+    if (!c || c->size() < 2 || (c->front() - end).norm() > 1e-9 * model.diagonal ||
+        exact.distance_to_boundary_fast(c->back()) > 0.5 * mo.spacing)
+      return std::nullopt;
+    bound[side] = c;
+  }
+  // The convex edge between the sheet's two faces, if there is one.
+  const auto gs = mo.surfaces[sp.surface.index()].generators;
+  EdgeId convex;
+  if (gs[0] >= 0 && gs[1] >= 0 && mo.generators[gs[0]].kind == EntityKind::Face &&
+      mo.generators[gs[1]].kind == EntityKind::Face) {
+    const auto& f0 = mo.generators[gs[0]].members;
+    const auto& f1 = mo.generators[gs[1]].members;
+    for (size_t e = 0; e < model.edges.size() && !convex.valid(); ++e) {
+      const auto& fa = model.edges[e].faces;
+      if (!fa[0].valid() || !fa[1].valid()) continue;
+      const bool joins = (std::count(f0.begin(), f0.end(), fa[0].value) && std::count(f1.begin(), f1.end(), fa[1].value)) ||
+                         (std::count(f0.begin(), f0.end(), fa[1].value) && std::count(f1.begin(), f1.end(), fa[0].value));
+      if (joins) convex = EdgeId(static_cast<int>(e));
+    }
+  }
+  const Vec3 e0 = bound[0]->back(), e1 = bound[1]->back();
+  const Vec3 chord = e1 - e0;
+  if (chord.squaredNorm() == 0) return std::nullopt;
+  Strip st;
+  for (auto it = bound[0]->rbegin(); it != bound[0]->rend(); ++it) st.line.push_back(*it);
+  st.line.insert(st.line.end(), line.begin() + 1, line.end() - 1);
+  st.line.insert(st.line.end(), bound[1]->begin(), bound[1]->end());
+  double along = 0;  // how far along E0 → E1 the last foot is
+  Vec3 last = e0;
+  for (size_t i = 0; i < st.line.size(); ++i) {
+    Vec3 x = last;
+    if (i == 0) {
+      x = e0;
+    } else if (i + 1 == st.line.size()) {
+      x = e1;
+    } else if (convex.valid()) {
+      if (const auto foot = exact.project_to_edge(convex, st.line[i])) {
+        const double t = (foot->point - e0).dot(chord) / chord.squaredNorm();
+        if (t >= along && t <= 1) x = foot->point, along = t;
+      }
+    }
+    st.feet.push_back(last = x);
+  }
+  return st;
+}
+
 /// `earlier`: per piece, the earlier piece on its medial line (earlier_on_its_line), or -1.
 void project_network(const medial::MedialObject& mo, const network::Singularities& sing,
                      const network::LineNetwork& net, const geometry::BoundaryModel& model,
@@ -398,6 +473,10 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
       projector.record(std::move(bl), kept);
     }
   }
+  for (size_t l = 0; l < sing.lines.size() && l < net.sheet_partitions.size(); ++l)
+    for (const auto& sp : net.sheet_partitions[l])
+      if (auto st = sheet_strip(mo, sing, net, model, exact, static_cast<int>(l), sp))
+        projector.add(sp.partition, static_cast<int>(l), std::move(*st));
 }
 
 /// A piece projected onto one of its sheet's generators only (the other would put a dihedral
@@ -495,6 +574,8 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
   for (const auto& bl : out.boundary_lines)
     for (const Vec3& x : bl.points)
       out.max_boundary_gap = std::max(out.max_boundary_gap, exact.distance_to_boundary_fast(x) / model.diagonal);
+  for (const auto& sheets : net.sheet_partitions)
+    for (const auto& sp : sheets) out.sheet_surfaces += !out.surfaces[sp.partition].strips.empty();
   out.crossings = find_crossings(out.surfaces, cell);
   out.open = open_border(out.surfaces, exact, tolerance, cell);
   return std::move(out);

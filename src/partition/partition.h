@@ -3,7 +3,9 @@
 // associated with (the foot of each of its points there, i.e. along its touching vectors):
 // those are the boundary lines. The ruled strip swept by the touching vectors between the
 // medial line and its boundary line is a piece of partition surface; the pieces of one root
-// streamline (all its continuations) make one partition surface.
+// streamline (all its continuations) make one partition surface. A sheet that is a partition
+// surface itself (network::SheetPartition) is one ruled strip from its border on the medial
+// object to the convex edge it runs to.
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -60,6 +62,9 @@ struct Partition {
   /// onto the earlier one's generators are left out, so a partition surface made of such
   /// pieces alone is empty.
   std::vector<std::pair<int, int>> same_line;
+  /// Sheet partitions (network::SheetPartition) built: bounded at both ends of their line by a
+  /// curve to the boundary. The rest stay empty.
+  int sheet_surfaces = 0;
   /// Strips added to close a partition surface: a piece projected onto one of its sheet's two
   /// generators, whose medial line no other strip went on from, also projected onto the other
   /// (those the network closed itself, LineNetwork::closed, and those closed here).

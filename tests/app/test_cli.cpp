@@ -131,12 +131,15 @@ TEST(Cli, NetworkWritesFilesAndReportKeys) {
   EXPECT_EQ(rep["network"]["streamlines"].get<int>() >= 5, true);
   EXPECT_EQ(rep["network"]["dangling"], 0);
   EXPECT_EQ(rep["partition"]["surfaces"], 5);  // one per streamline of the positive singularity
+  // Its positive point's 5 partition surfaces are all strips: no sheet is one (see PartitionSheets).
+  EXPECT_EQ(rep["network"]["sheet_partitions"], 0);
+  EXPECT_EQ(rep["partition"]["sheet_surfaces"], 0);
   EXPECT_EQ(rep["partition"]["invalid_faces"], 0);
   EXPECT_GE(rep["partition"]["faces"].get<int>(), 5);
   EXPECT_LE(rep["partition"]["max_boundary_gap"].get<double>(), 1e-3);
   for (const char* k : {"network_s", "partition_s"}) EXPECT_TRUE(rep["time"].contains(k)) << k;
   const std::string net = slurp(out / "network.vtu");
-  for (const char* a : {"Name=\"kind\"", "Name=\"sign\"", "Name=\"surface_id\"", "Name=\"end\""})
+  for (const char* a : {"Name=\"kind\"", "Name=\"sign\"", "Name=\"surface_id\"", "Name=\"end\"", "Name=\"along_edge\""})
     EXPECT_NE(net.find(a), std::string::npos) << a;
   EXPECT_NE(slurp(out / "partition_surfaces.vtu").find("Name=\"surface_id\""), std::string::npos);
   // Bad input: one line, non-zero, nothing written.

@@ -291,9 +291,9 @@ TEST(HexMeshSweepRoute, OneMedialBlockGivesWayToABetterSweep) {
 }
 
 // The flip prism: its partition surfaces close (the cut where its Type-1 line leaves the axis
-// included), so the medial route splits it, but into regions that are not blocks: the
-// positive line on a seam of three generators has 3 partition surfaces, not the 5 its index
-// asks for, so the regions around it have 5 logical faces. Uncut, it is one swept block
+// included), so the medial route splits it, but into regions that are not blocks: around its
+// positive line, the sheets of the two corners under 45° are partition surfaces (5 in all),
+// and the regions between them and the faces have a triangular section. Uncut, it is one swept block
 // between its end triangles (a twisted one), which the structured mesher meshes better than
 // the sweep route does.
 TEST(HexMeshSweepRoute, FlipPrismIsOneSweptBlockAfterTheMedialRouteFails) {

@@ -164,12 +164,11 @@ TEST_P(NetworkOnEveryModel, EveryStreamlineEndsSomewhereValid) {
 
 // 3 streamlines from a negative Type-2 point, 5 from a positive one (that many by construction:
 // that they are the field's separatrices is checked on the paper's cases, fallback_seeds = 0);
-// 3 or 5 at each end of a Type-1 line carried by a medial edge that is a medial vertex (this
-// can fail: each needs a surface there holding its generator).
+// 3 or 5 at each end of a Type-1 line carried by a medial edge that is a medial vertex: one per
+// touching generator, and one along the medial edge of each sheet that is a partition surface
+// (the flip prism's; see PartitionSheets). This can fail: each needs a surface there holding
+// its generator.
 TEST_P(NetworkOnEveryModel, SingularitiesHaveTheirStreamlines) {
-  if (GetParam() == "builtin:flip_prism")
-    GTEST_SKIP() << "known gap: its positive Type-1 line lies on a seam of only 3 generators, so its end "
-                    "gets one streamline per touching vector (3), not the 5 its sign asks for";
   const auto& c = network_run(GetParam());
   const auto& net = c.run.network;
   const auto& sing = c.run.fields.singularities;
@@ -187,13 +186,15 @@ TEST_P(NetworkOnEveryModel, SingularitiesHaveTheirStreamlines) {
   }
 }
 
-// Streamlines lie on their medial surface.
+// Streamlines lie on their medial surface (those run along a medial edge, on its border, are
+// the edge's own points: see PartitionSheets).
 TEST_P(NetworkOnEveryModel, StreamlinesLieOnTheirSurface) {
   const auto& c = network_run(GetParam());
   const auto& mo = c.run.fields.medial.medial;
   const double diag = c.run.fields.medial.boundary.diagonal;
   std::map<int, network::SurfaceMesh> meshes;
   for (const auto& s : c.run.network.streamlines) {
+    if (s.edge >= 0) continue;
     auto it = meshes.find(s.surface.value);
     if (it == meshes.end()) it = meshes.emplace(s.surface.value, network::build_surface_mesh(mo, s.surface)).first;
     for (size_t k = 1; k + 1 < s.polyline.size(); ++k) {  // the ends may sit on a seam or a singular point
@@ -867,6 +868,98 @@ TEST(PartitionOpenBorder, PartitionSurfacesEndOnTheBoundaryOrEachOther) {
   EXPECT_EQ(from_transition, 2);  // one on each other sheet holding the third face
   EXPECT_GT(flip.closing_strips, 0);
   for (const auto& in : inputs) EXPECT_TRUE(network_run(in).run.partition.open.segments.empty()) << in;
+}
+
+// The flip prism's positive Type-1 line asks for 5 partition surfaces but lies on a seam of
+// three generators. Besides its 3 strips towards the faces, the sheets of the two corners
+// under 45° (A, and B until it opens past 45°: their touching vectors lie over 135° apart)
+// are partition surfaces themselves, from the axis to those corner edges. At the line's end
+// on the bottom medial vertex, each is bounded by a root run along its sheet's other medial
+// edge to a corner of the end face (projected onto that face); where the line leaves the axis,
+// by the streamline across sheet A and by the line entering sheet B. Halfway up, the five
+// surfaces meet at the axis point: the section is cut in five there, as the index says.
+TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
+  const auto& c = network_run("builtin:flip_prism");
+  const auto& net = c.run.network;
+  const auto& part = c.run.partition;
+  const auto& sing = c.run.fields.singularities;
+  const auto& mo = c.run.fields.medial.medial;
+  const double diag = c.run.fields.medial.boundary.diagonal;
+  int carried = -1;
+  for (size_t l = 0; l < sing.lines.size(); ++l)
+    if (sing.lines[l].type == network::SingularityType::Type1 && !sing.lines[l].surface.valid()) carried = static_cast<int>(l);
+  ASSERT_GE(carried, 0);
+  const auto& axis = sing.lines[carried].polyline;
+  ASSERT_GE(axis.size(), 3u);
+  EXPECT_EQ(4 - sing.lines[carried].index, 5);
+  const auto& sheets = net.sheet_partitions[carried];
+  ASSERT_EQ(sheets.size(), 2u);
+  EXPECT_EQ(part.sheet_surfaces, 2);
+  auto distance = [](const partition::PartitionSurface& ps, const Eigen::Vector3d& x) {
+    double d = 1e300;
+    for (const auto& t : ps.triangles)
+      d = std::min(d, (network::closest_on_triangle(x, ps.points[t[0]], ps.points[t[1]], ps.points[t[2]]) - x).norm());
+    return d;
+  };
+  const Eigen::Vector3d mid = axis[axis.size() / 2];
+  std::set<int> corners;
+  for (const auto& sp : sheets) {
+    const auto& ps = part.surfaces[sp.partition];
+    ASSERT_EQ(ps.strips.size(), 2u);  // the sheet, and its bottom root's strip onto the end face
+    EXPECT_LT(distance(ps, mid), 1e-6 * diag);
+    // It runs to corner edge A (x = y = 0) or B (x = 2, y = 0) at that height.
+    const double da = distance(ps, {0, 0, mid.z()}), db = distance(ps, {2, 0, mid.z()});
+    EXPECT_LT(std::min(da, db), 1e-4 * diag);
+    corners.insert(da < db ? 0 : 1);
+    // It lies on its medial sheet: every point of its rulings as far from the sheet's one face
+    // as from the other (A's sheet is flat; B's twists a little).
+    const auto gs = mo.surfaces[sp.surface.index()].generators;
+    double off = -1;
+    for (const auto& st : ps.strips) {
+      if (std::find(st.line.begin(), st.line.end(), mid) == st.line.end()) continue;
+      for (size_t i = 0; i < st.line.size(); ++i)  // each ruling's ends and middle
+        for (double t : {0.0, 0.5, 1.0}) {
+          const Eigen::Vector3d x = (1 - t) * st.line[i] + t * st.feet[i];
+          const auto f0 = network::closest_on_generator(mo.generators[gs[0]], c.run.fields.medial.boundary, *c.exact, x);
+          const auto f1 = network::closest_on_generator(mo.generators[gs[1]], c.run.fields.medial.boundary, *c.exact, x);
+          ASSERT_TRUE(f0 && f1);
+          off = std::max(off, std::abs((*f0 - x).norm() - (*f1 - x).norm()));
+        }
+    }
+    EXPECT_GE(off, 0);
+    EXPECT_LT(off, 1e-3 * diag) << "sheet " << sp.surface.value;
+    // Bounded at the bottom vertex by a root along the sheet's medial edge to the end face's corner.
+    ASSERT_GE(sp.piece[0], 0);
+    const auto& root = net.streamlines[sp.piece[0]];
+    EXPECT_EQ(root.parent, -1);
+    EXPECT_GE(root.edge, 0);
+    EXPECT_EQ(root.end, LineEnd::Boundary);
+    EXPECT_EQ(root.partition, sp.partition);
+    EXPECT_LT((root.polyline.front() - axis.front()).norm(), 1e-9 * diag);
+    EXPECT_LT(std::min(root.polyline.back().norm(), (root.polyline.back() - Eigen::Vector3d(2, 0, 0)).norm()), 1e-9 * diag);
+    const auto& edge = mo.edges[root.edge];
+    for (size_t k = 0; k < root.polyline.size(); ++k) {  // the medial edge's points: its balls touch the boundary
+      EXPECT_NEAR(root.radius[k], c.exact->distance_to_boundary(root.polyline[k]), 1e-4 * diag) << k;
+      if (k == 0 || k + 1 == root.polyline.size()) continue;  // the medial vertex, the solid's corner
+      EXPECT_TRUE(std::any_of(edge.polyline.begin(), edge.polyline.end(),
+                              [&](int p) { return mo.points[p].position == root.polyline[k]; })) << k;
+    }
+    EXPECT_NE(std::find(edge.surfaces.begin(), edge.surfaces.end(), sp.surface), edge.surfaces.end());
+    // And at the top, where the line leaves the axis, by a streamline across it or the entering line.
+    EXPECT_TRUE(sp.piece[1] >= 0 || sp.line[1] >= 0);
+  }
+  EXPECT_EQ(corners.size(), 2u);
+  int at_axis = 0;
+  for (const auto& ps : part.surfaces) at_axis += !ps.triangles.empty() && distance(ps, mid) < 1e-6 * diag;
+  EXPECT_EQ(at_axis, 5);
+  // No other model has such a line (each of their carried lines has as many touching
+  // generators as its index asks for partition surfaces).
+  for (const auto& in : {"builtin:long_prism", "builtin:long_prism:n=5", "builtin:short_prism:n=6",
+                         "builtin:plate_holes"}) {
+    size_t n = 0;
+    for (const auto& sp : network_run(in).run.network.sheet_partitions) n += sp.size();
+    EXPECT_EQ(n, 0u) << in;
+  }
 }
 
 // The closure must not hang on one sampling: with other seeds (other boundary samples, so a
