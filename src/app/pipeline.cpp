@@ -87,6 +87,7 @@ MedialRun run_medial(const std::string& input, const MedialOptions& options, con
                  {"points", m.points.size()},
                  {"samples", m.samples},
                  {"failed_lifts", m.failed_lifts},
+                 {"same_contact_facets", m.same_contact_facets},
                  {"lifted_points", m.lifted_points},
                  {"spacing", m.spacing},
                  {"max_radius_error", check.max_radius_error},

@@ -63,6 +63,20 @@ std::vector<int> generators_of(const Refined& b) {
 }
 
 bool contains(const std::vector<int>& sorted, int g) { return std::binary_search(sorted.begin(), sorted.end(), g); }
+
+/// Whether ball b touches generators ga and gb at one foot: one of them merged into the other's
+/// contact (Refiner::ball_at merges contacts of incident entities whose feet coincide).
+bool one_contact(const Refined& b, int ga, int gb, const GeneratorSet& gens, const Refiner& refiner) {
+  for (int pass = 0; pass < 2; ++pass, std::swap(ga, gb)) {
+    if (!std::count(b.merged.begin(), b.merged.end(), ga)) continue;
+    const auto ct = std::find_if(b.contacts.begin(), b.contacts.end(), [&](const Contact& c) { return c.generator == gb; });
+    if (ct == b.contacts.end()) continue;
+    const auto& g = gens.generators[ga];
+    for (int m : g.members)
+      if (refiner.incident({g.kind, m}, ct->entity)) return true;
+  }
+  return false;
+}
 bool includes(const std::vector<int>& big, const std::vector<int>& small) {
   return std::includes(big.begin(), big.end(), small.begin(), small.end());
 }
@@ -246,6 +260,14 @@ MedialObject medial_pass(const geometry::BoundaryModel& model, const geometry::E
     bool ok = true;
     for (int b : f.ring) ok = ok && contains(touched[b], f.ga) && contains(touched[b], f.gb);
     if (!ok) continue;
+    // Between a generator and one in its closure (a concave edge and the corner at its end, a
+    // face and its concave edge), the facet's balls touch both at one foot, merged into one
+    // contact: the facet is where the nearest point passes from one to the other along a
+    // smooth sheet of other generators, no sheet of its own.
+    if (std::any_of(f.ring.begin(), f.ring.end(), [&](int b) { return one_contact(balls[b], f.ga, f.gb, gens, refiner); })) {
+      ++mo.same_contact_facets;
+      continue;
+    }
     std::vector<int> ring;
     for (int b : f.ring)
       if (ring.empty() || ball_point[b] != ring.back()) ring.push_back(ball_point[b]);

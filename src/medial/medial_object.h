@@ -90,6 +90,9 @@ struct MedialObject {
   /// each are left out, a notch in the sheet.
   int failed_lifts = 0;
   int lifted_points = 0;                        ///< footprint-mesh vertices lifted onto re-meshed sheets
+  /// Voronoi facets between a generator and one in its closure whose balls touch both at one
+  /// foot (a concave edge and the corner at its end): no sheet, left out.
+  int same_contact_facets = 0;
   MedialTimes times;                            ///< not part of the result: differs run to run
 };
 

@@ -417,6 +417,55 @@ TEST_P(BuiltinInvariants, RemeshedSheetBordersMeetSomething) {
   expect_sheet_borders_meet(GetParam(), boss ? 2.5 : 1.5);
 }
 
+// Between a generator and one in its closure (a concave edge and the corner at its end, a
+// face and its concave edge) there is no sheet: where the nearest point passes from one to the
+// other, the ball touches both at one foot. s10o had three such (its wedge's concave edge z = 5
+// and the corner at the sphere's centre, the wedge face and its two concave edges): strips in
+// the planes where the sheets of other generators change their nearest entity smoothly, which
+// sent streamlines across the solid. A sheet between such generators would have to touch them
+// at two feet at most of its points.
+void expect_no_sheet_within_a_closure(const std::string& input) {
+  const auto& run = medial_run(input);
+  const auto& mo = run.medial;
+  const auto& b = run.boundary;
+  auto in_closure = [&](const Generator& lo, const Generator& hi) {  // lo of lower dimension
+    if (lo.kind == EntityKind::Vertex && hi.kind == EntityKind::Edge) {
+      const auto& v = b.edges[hi.members[0]].vertices;
+      return v[0].value == lo.members[0] || v[1].value == lo.members[0];
+    }
+    for (int f : hi.members) {
+      if (hi.kind != EntityKind::Face) break;
+      const auto& face = b.faces[f];
+      if (lo.kind == EntityKind::Edge && std::count(face.edges.begin(), face.edges.end(), EdgeId(lo.members[0]))) return true;
+      if (lo.kind == EntityKind::Vertex && std::count(face.vertices.begin(), face.vertices.end(), VertexId(lo.members[0])))
+        return true;
+    }
+    return false;
+  };
+  int within = 0;
+  for (size_t s = 0; s < mo.surfaces.size(); ++s) {
+    const auto& sh = mo.surfaces[s];
+    const Generator &g0 = mo.generators[sh.generators[0]], &g1 = mo.generators[sh.generators[1]];
+    const bool first_lower = static_cast<int>(g0.kind) > static_cast<int>(g1.kind);
+    if (!in_closure(first_lower ? g0 : g1, first_lower ? g1 : g0)) continue;
+    ++within;
+    // Its points touch both, at feet apart.
+    auto touches = [&](const MedialPoint& p, const Generator& g) {
+      return std::any_of(p.touches.begin(), p.touches.end(), [&](const Touch& t) {
+        return t.entity.kind == g.kind && std::count(g.members.begin(), g.members.end(), t.entity.index);
+      });
+    };
+    int both = 0;
+    for (int p : sh.points) both += touches(mo.points[p], g0) && touches(mo.points[p], g1);
+    EXPECT_GE(2 * both, static_cast<int>(sh.points.size())) << "surface " << s;
+  }
+  std::cout << input << ": " << within << " sheets between a generator and one in its closure\n";
+}
+TEST_P(HexMeInvariants, NoSheetBetweenAGeneratorAndOneInItsClosure) {
+  expect_no_sheet_within_a_closure(test::model_path("hexme/" + GetParam()));
+}
+TEST_P(BuiltinInvariants, NoSheetBetweenAGeneratorAndOneInItsClosure) { expect_no_sheet_within_a_closure(GetParam()); }
+
 // The fan of triangles around a vertex of a re-meshed sheet covers it once: a fan along the
 // border at most 360°, one all round not much more (a saddle of these sheets adds up to ~1.2°;
 // a triangle covered twice adds its whole angle), each fan of a pinch vertex on its own. Where three footprints met

@@ -294,9 +294,10 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
 // from it; s10o 15 since closed pieces go on across seams onto the generator that closed them,
 // which took its open border from 2.09 to 1.60 diagonals; i10o 4 since the pieces along the
 // seam over its hole lie on it: traced on its sheet, 35 of their feet on the slope face
-// across the seam were off).
+// across the seam were off; s10o 11 since its medial object has no sheets between a generator
+// and one in its closure).
 TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
-  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 15}, {"i10o_simp.step", 4}};
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 11}, {"i10o_simp.step", 4}};
   for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
     const auto& net = c.run.network;
@@ -343,10 +344,13 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // that entered the next sheet across another medial edge nearby: three such joins near the
 // cube's centre had left strips stopping at their seams; s14o 0 and 0 since a piece that runs
 // along an earlier one all the way, both joined to the same piece, adds no strips where that
-// one has them: four of a singular point's five separatrices next to a seam ran into one piece).
+// one has them: four of a singular point's five separatrices next to a seam ran into one piece;
+// s10o 0.16 and 4 since the medial stage stopped making sheets between a generator and one in
+// its closure: three strips in the planes x = 0 and y = 0 where the sheets around the wedge's
+// corner change their nearest entity, which had carried streamlines across the solid).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0.86, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
+      {"s10o_cyl_cutsphere.step", {0.16, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
