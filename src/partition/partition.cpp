@@ -313,6 +313,26 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
         }
       }
     }
+    // With several continuations the piece's foot went where the last one's is: the others'
+    // feet near it go there too, where it lies on their generator's closure (s10o: the foot on
+    // the wedge's axis edge moved to the corner at its end, the face along that edge kept its
+    // own foot 0.28 up the edge, and the wedge between the two end segments stayed open).
+    for (int g : sl.associated) {
+      const auto moved = out.find({static_cast<int>(i), g, 1});
+      if (moved == out.end()) continue;
+      const Vec3 f = moved->second;
+      for (int c : sl.children) {
+        const auto& ch = net.streamlines[c];
+        if (ch.polyline.size() < 2 || (ch.polyline.front() - x).norm() > on) continue;
+        for (int g2 : ch.associated) {
+          if (std::count(sl.associated.begin(), sl.associated.end(), g2)) continue;
+          const auto it = out.find({c, g2, 0});
+          const auto fc = it != out.end() ? std::optional<Vec3>(it->second) : foot(g2, x);
+          if (!fc || (*fc - f).norm() <= on || (*fc - f).norm() >= 0.25 * r) continue;
+          if (const auto back = foot(g2, f); back && (*back - f).norm() <= on) out[{c, g2, 0}] = f;
+        }
+      }
+    }
   }
   return out;
 }

@@ -347,10 +347,12 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // one has them: four of a singular point's five separatrices next to a seam ran into one piece;
 // s10o 0.16 and 4 since the medial stage stopped making sheets between a generator and one in
 // its closure: three strips in the planes x = 0 and y = 0 where the sheets around the wedge's
-// corner change their nearest entity, which had carried streamlines across the solid).
+// corner change their nearest entity, which had carried streamlines across the solid; s10o
+// 0.013 since all the continuations at a seam point go to the foot their piece moved to where
+// it lies on their generators too).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0.16, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
+      {"s10o_cyl_cutsphere.step", {0.013, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -447,7 +449,7 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
     // Per (piece, generator) at a seam: the continuations' first feet on generators only they
     // run to, within a quarter radius and lying on the piece's generator too. The piece's
     // foot must be one of them (with several continuations it can only go to one).
-    int merged = 0, apart = 0;
+    int merged = 0, apart = 0, wedges = 0;
     const double same = 1e-6 * b.diagonal;
     for (const auto& [key, fp] : ends) {
       const auto& sl = net.streamlines[key.first];
@@ -464,6 +466,17 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
           const auto back = network::closest_on_generator(mo.generators[key.second], b, *c.exact, fc.first);
           if (back && (*back - fc.first).norm() <= same) near.push_back(fc.first);
         }
+      // And every continuation's foot near it that could lie there (the piece's foot is on
+      // the closure of its generator) does: with several continuations, each goes to the
+      // one foot (s10o: the corner at the end of the wedge's axis edge, where a foot on the
+      // face along that edge had stayed 0.28 up it, leaving a wedge 2.5 long open).
+      for (int ch : sl.children)
+        for (const auto& [key2, fc] : ends) {
+          if (key2.first != ch || std::count(sl.associated.begin(), sl.associated.end(), key2.second)) continue;
+          if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
+          const auto there = network::closest_on_generator(mo.generators[key2.second], b, *c.exact, fp.second);
+          if (there && (*there - fp.second).norm() <= same) wedges += (fc.first - fp.second).norm() > same;
+        }
       if (near.empty()) continue;
       const bool one = std::any_of(near.begin(), near.end(), [&](const auto& f) { return (f - fp.second).norm() <= same; });
       merged += one;
@@ -471,6 +484,7 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
     }
     EXPECT_GT(merged, 0) << model;
     EXPECT_EQ(apart, 0) << model;
+    EXPECT_EQ(wedges, 0) << model;
   }
 }
 
