@@ -1360,7 +1360,28 @@ class Tracer {
     if (!end) return;
     Vec3 x = end->x;
     if (end->feet_gap < 0.5 * mo_.spacing) x = end->feet_mid;
+    else if (const auto v = shared_corner(net_.streamlines[piece].surface, end->x, 2 * mo_.spacing)) x = *v;
     push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
+  }
+
+  /// A vertex of the solid within `within` of x that lies on both generators of surface s
+  /// (the nearest): where their feet do not meet along a convex edge, a sheet between a face
+  /// and a concave edge ending on it runs into the edge's end there (s10o: the wedge's edge
+  /// z = 5 where it meets the cylinder).
+  std::optional<Vec3> shared_corner(MedialSurfaceId s, const Vec3& x, double within) const {
+    const auto gens = generators(s);
+    if (gens[0] < 0 || gens[1] < 0) return std::nullopt;
+    const double on = 1e-9 * model_.diagonal;
+    std::optional<Vec3> best;
+    double best_d = within;
+    for (const auto& v : model_.vertices) {
+      const double d = (v.point - x).norm();
+      if (d >= best_d) continue;
+      const auto f0 = closest_on_generator(mo_.generators[gens[0]], model_, exact_, v.point);
+      const auto f1 = closest_on_generator(mo_.generators[gens[1]], model_, exact_, v.point);
+      if (f0 && f1 && (*f0 - v.point).norm() <= on && (*f1 - v.point).norm() <= on) best = v.point, best_d = d;
+    }
+    return best;
   }
 
   void push_point_raw(int piece, const Vec3& x, double r) {

@@ -295,9 +295,10 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
 // which took its open border from 2.09 to 1.60 diagonals; i10o 4 since the pieces along the
 // seam over its hole lie on it: traced on its sheet, 35 of their feet on the slope face
 // across the seam were off; s10o 11 since its medial object has no sheets between a generator
-// and one in its closure).
+// and one in its closure; s10o 9 and i10o 3 since pieces running into a concave edge's end
+// stop there).
 TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
-  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 11}, {"i10o_simp.step", 4}};
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 9}, {"i10o_simp.step", 3}};
   for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
     const auto& net = c.run.network;
@@ -349,10 +350,11 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // its closure: three strips in the planes x = 0 and y = 0 where the sheets around the wedge's
 // corner change their nearest entity, which had carried streamlines across the solid; s10o
 // 0.013 since all the continuations at a seam point go to the foot their piece moved to where
-// it lies on their generators too).
+// it lies on their generators too; s10o 0 since a piece running into a concave edge's end
+// stops there: its crossings remain).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0.013, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
+      {"s10o_cyl_cutsphere.step", {0, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -424,6 +426,46 @@ TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
   EXPECT_TRUE(plain.closed.empty());
   const auto part = partition::build_partition(mo, c.run.fields.singularities, plain, b, *c.exact);
   EXPECT_GT(part.open.length, 2 * c.run.partition.open.length);
+}
+
+// A sheet between a face and a concave edge that ends on it runs into the edge's end, a vertex
+// of the solid on both generators, where their feet do not meet along a convex edge. A piece
+// ending on the boundary within two spacings of such a vertex ends at it (its strips then end
+// on the boundary: s10o's last open border, 0.2 long, was the end segment of a piece stopped
+// 0.2 short of where the wedge's edge z = 5 meets the cylinder).
+TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
+  for (const char* model : {"s10o_cyl_cutsphere.step", "i10o_simp.step"}) {
+    const auto& c = network_run(test::model_path(std::string("hexme/") + model));
+    const auto& mo = c.run.fields.medial.medial;
+    const auto& b = c.run.fields.medial.boundary;
+    const double on = 1e-9 * b.diagonal;
+    int at_corner = 0;
+    for (const auto& sl : c.run.network.streamlines) {
+      if (sl.end != LineEnd::Boundary || sl.edge >= 0 || sl.polyline.size() < 2) continue;
+      const auto gens = mo.surfaces[sl.surface.index()].generators;
+      const Eigen::Vector3d x = sl.polyline.back();
+      for (const auto& v : b.vertices) {
+        const double d = (v.point - x).norm();
+        if (d >= 2 * mo.spacing) continue;
+        bool shared = true;
+        for (int g : gens) {
+          const auto f = network::closest_on_generator(mo.generators[g], b, *c.exact, v.point);
+          shared = shared && f && (*f - v.point).norm() <= on;
+        }
+        if (!shared) continue;
+        if (d < on) {
+          ++at_corner;
+          continue;
+        }
+        // Where the two feet meet along a convex edge the piece ends there instead.
+        const auto f0 = network::closest_on_generator(mo.generators[gens[0]], b, *c.exact, x);
+        const auto f1 = network::closest_on_generator(mo.generators[gens[1]], b, *c.exact, x);
+        EXPECT_TRUE(f0 && f1 && (*f0 - *f1).norm() < 0.5 * mo.spacing)
+            << model << ": piece ends " << d << " from a vertex on both its generators";
+      }
+    }
+    EXPECT_GT(at_corner, 0) << model;
+  }
 }
 
 // At a seam a piece and its continuation may run to a face and to a concave edge bounding it,
