@@ -165,6 +165,7 @@ class Tracer {
       trace_queue(first);
     }
     snap_to_seams();
+    pin_seam_crossings();
     for (const auto& p : net_.streamlines) net_.dangling += p.end == LineEnd::Open;
     return std::move(net_);
   }
@@ -642,6 +643,49 @@ class Tracer {
       const bool from_b = snapped.count(b) > 0;
       if (!from_b && !snapped.count(a)) continue;
       take_reversed(net_.streamlines[from_b ? a : b], net_.streamlines[from_b ? b : a]);
+    }
+  }
+
+  /// A piece running along a seam passes the points where other pieces crossed that seam (their
+  /// ends there, where their continuations start): each within a mesh edge of its line, away
+  /// from its ends, becomes a point of the line. Their partition surfaces then meet along the
+  /// segments from that point to its feet, which both have, rather than across each other's
+  /// triangles (s10o: the line along the arc z = 2.5 and the streamline crossing it there).
+  /// A piece and its retraced twin keep one line.
+  void pin_seam_crossings() {
+    std::set<int> pinned;
+    for (size_t i = 0; i < net_.streamlines.size(); ++i) {
+      if (!net_.streamlines[i].along_seam || net_.streamlines[i].parent < 0) continue;
+      const int seam = net_.streamlines[net_.streamlines[i].parent].end_target;
+      const double near = mesh(net_.streamlines[i].surface).mean_edge;
+      for (size_t j = 0; j < net_.streamlines.size(); ++j) {
+        auto& sl = net_.streamlines[i];
+        const auto& o = net_.streamlines[j];
+        if (j == i || seam < 0 || o.end != LineEnd::MedialEdge || o.end_target != seam || o.children.empty() ||
+            o.polyline.empty() || sl.polyline.size() < 2)
+          continue;
+        const Vec3 x = o.polyline.back();
+        if ((x - sl.polyline.front()).norm() < near || (x - sl.polyline.back()).norm() < near) continue;
+        size_t at = 0;
+        double best = 1e300;
+        for (size_t k = 0; k + 1 < sl.polyline.size(); ++k) {
+          const Vec3 e = sl.polyline[k + 1] - sl.polyline[k];
+          const double t = std::clamp((x - sl.polyline[k]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+          const double d = (sl.polyline[k] + t * e - x).norm();
+          if (d < best) best = d, at = k + 1;
+        }
+        if (best > near || std::any_of(sl.polyline.begin(), sl.polyline.end(), [&](const Vec3& p) { return p == x; }))
+          continue;
+        if (triangles_[i].size() == sl.polyline.size())  // kept in step while traced; pinned here
+          triangles_[i].insert(triangles_[i].begin() + static_cast<std::ptrdiff_t>(at), -1);
+        sl.polyline.insert(sl.polyline.begin() + static_cast<std::ptrdiff_t>(at), x);
+        sl.radius.insert(sl.radius.begin() + static_cast<std::ptrdiff_t>(at), o.radius.back());
+        pinned.insert(static_cast<int>(i));
+      }
+    }
+    for (const auto& [a, b] : retraced_) {
+      if (pinned.count(a)) take_reversed(net_.streamlines[b], net_.streamlines[a]);
+      else if (pinned.count(b)) take_reversed(net_.streamlines[a], net_.streamlines[b]);
     }
   }
 

@@ -351,10 +351,11 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
 // corner change their nearest entity, which had carried streamlines across the solid; s10o
 // 0.013 since all the continuations at a seam point go to the foot their piece moved to where
 // it lies on their generators too; s10o 0 since a piece running into a concave edge's end
-// stops there: its crossings remain).
+// stops there; s10o 0 and 3 since a piece along a seam has the points where others crossed
+// that seam: the line along the arc z = 2.5 and the streamline crossing it there).
 TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
   const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0, 4}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
+      {"s10o_cyl_cutsphere.step", {0, 3}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
   for (const auto& [model, limit] : most) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
@@ -528,6 +529,41 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
     EXPECT_EQ(apart, 0) << model;
     EXPECT_EQ(wedges, 0) << model;
   }
+}
+
+// A piece running along a seam has, as points of its line, the points where other pieces
+// crossed that seam (their ends there): their partition surfaces then meet along the segments
+// from that point to its feet, which both have. On s10o the line along the arc z = 2.5 under
+// the wedge and the streamline crossing the arc halfway had strips crossing each other's
+// triangles there (a crossing pair).
+TEST(NetworkSeams, LinesAlongASeamHaveItsCrossingPoints) {
+  int shared = 0;
+  for (const char* model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
+    const auto& c = network_run(test::model_path(std::string("hexme/") + model));
+    const auto& net = c.run.network;
+    const auto& mo = c.run.fields.medial.medial;
+    for (const auto& along : net.streamlines) {
+      if (!along.along_seam || along.parent < 0 || along.polyline.size() < 2) continue;
+      const int seam = net.streamlines[along.parent].end_target;
+      const double edge = network::build_surface_mesh(mo, along.surface).mean_edge;
+      for (const auto& o : net.streamlines) {
+        if (o.end != LineEnd::MedialEdge || o.end_target != seam || o.children.empty() || &o == &along) continue;
+        const Eigen::Vector3d x = o.polyline.back();
+        if ((x - along.polyline.front()).norm() < edge || (x - along.polyline.back()).norm() < edge) continue;
+        double d = 1e300;
+        for (size_t k = 0; k + 1 < along.polyline.size(); ++k) {
+          const Eigen::Vector3d e = along.polyline[k + 1] - along.polyline[k];
+          const double t = std::clamp((x - along.polyline[k]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+          d = std::min(d, (along.polyline[k] + t * e - x).norm());
+        }
+        if (d > edge) continue;
+        const bool has = std::count(along.polyline.begin(), along.polyline.end(), x) > 0;
+        EXPECT_TRUE(has) << model << ": a crossing " << d << " from a line along its seam";
+        shared += has;
+      }
+    }
+  }
+  EXPECT_GT(shared, 0);
 }
 
 // A continuation that sets off along the seam it crosses (within 25°) carries the partition
