@@ -548,7 +548,8 @@ class Tracer {
       std::vector<int> across;
       for (int g : ed.generators)
         if (g != gs[0] && g != gs[1]) across.push_back(g);
-      const auto corner = corner_of(ed);
+      const auto far = mo_.points[forward ? ed.polyline.back() : ed.polyline.front()].position;
+      const auto corner = vertex_on(ed.generators, far, std::numeric_limits<double>::infinity());
       if (across.empty() || !corner) continue;
       const int id = new_piece(l, -1, sp.surface);
       auto& piece = net_.streamlines[id];
@@ -570,22 +571,22 @@ class Tracer {
     return -1;
   }
 
-  /// The corner of the solid where medial edge `ed` (ending on the boundary) meets it: the
-  /// vertex whose faces include every face it touches, nearest to its last points.
-  std::optional<Vec3> corner_of(const medial::MedialEdge& ed) const {
-    std::vector<int> faces;
-    for (int g : ed.generators)
-      if (mo_.generators[g].kind == EntityKind::Face)
-        faces.insert(faces.end(), mo_.generators[g].members.begin(), mo_.generators[g].members.end());
-    const Vec3 a = mo_.points[ed.polyline.front()].position, b = mo_.points[ed.polyline.back()].position;
+  /// The vertex of the solid nearest x (within `within`) that lies on every generator of
+  /// `gens` (its nearest point on each is the vertex itself), if any: where a medial edge
+  /// ending on the boundary meets it (a convex corner), or where a sheet between a face and a
+  /// concave edge ending on it runs into the edge's end.
+  std::optional<Vec3> vertex_on(const std::vector<int>& gens, const Vec3& x, double within) const {
+    const double on = 1e-9 * model_.diagonal;
     std::optional<Vec3> best;
-    double best_d = 1e300;
-    for (const auto& bv : model_.vertices) {
-      const bool all = std::all_of(faces.begin(), faces.end(), [&](int f) {
-        return std::any_of(bv.faces.begin(), bv.faces.end(), [&](FaceId x) { return x.value == f; });
+    double best_d = within;
+    for (const auto& v : model_.vertices) {
+      const double d = (v.point - x).norm();
+      if (d >= best_d) continue;
+      const bool all = std::all_of(gens.begin(), gens.end(), [&](int g) {
+        const auto f = g >= 0 ? closest_on_generator(mo_.generators[g], model_, exact_, v.point) : std::nullopt;
+        return f && (*f - v.point).norm() <= on;
       });
-      const double d = std::min((bv.point - a).norm(), (bv.point - b).norm());
-      if (all && d < best_d) best_d = d, best = bv.point;
+      if (all) best = v.point, best_d = d;
     }
     return best;
   }
@@ -1402,30 +1403,14 @@ class Tracer {
   void end_on_boundary(int piece, const std::optional<BoundaryEnd>& end) {
     net_.streamlines[piece].end = LineEnd::Boundary;
     if (!end) return;
+    // Where the two generators' feet do not meet along a convex edge, a sheet between a face
+    // and a concave edge ending on it runs into the edge's end (s10o: the wedge's edge z = 5
+    // where it meets the cylinder).
+    const auto gs = generators(net_.streamlines[piece].surface);
     Vec3 x = end->x;
     if (end->feet_gap < 0.5 * mo_.spacing) x = end->feet_mid;
-    else if (const auto v = shared_corner(net_.streamlines[piece].surface, end->x, 2 * mo_.spacing)) x = *v;
+    else if (const auto v = vertex_on({gs[0], gs[1]}, end->x, 2 * mo_.spacing)) x = *v;
     push_point_raw(piece, x, exact_.distance_to_boundary_fast(x));
-  }
-
-  /// A vertex of the solid within `within` of x that lies on both generators of surface s
-  /// (the nearest): where their feet do not meet along a convex edge, a sheet between a face
-  /// and a concave edge ending on it runs into the edge's end there (s10o: the wedge's edge
-  /// z = 5 where it meets the cylinder).
-  std::optional<Vec3> shared_corner(MedialSurfaceId s, const Vec3& x, double within) const {
-    const auto gens = generators(s);
-    if (gens[0] < 0 || gens[1] < 0) return std::nullopt;
-    const double on = 1e-9 * model_.diagonal;
-    std::optional<Vec3> best;
-    double best_d = within;
-    for (const auto& v : model_.vertices) {
-      const double d = (v.point - x).norm();
-      if (d >= best_d) continue;
-      const auto f0 = closest_on_generator(mo_.generators[gens[0]], model_, exact_, v.point);
-      const auto f1 = closest_on_generator(mo_.generators[gens[1]], model_, exact_, v.point);
-      if (f0 && f1 && (*f0 - v.point).norm() <= on && (*f1 - v.point).norm() <= on) best = v.point, best_d = d;
-    }
-    return best;
   }
 
   void push_point_raw(int piece, const Vec3& x, double r) {
