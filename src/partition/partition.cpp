@@ -249,7 +249,7 @@ class Projector {
     return kept;
   }
 
-  /// Adds a strip with no boundary line of its own (a sheet partition's) to partition `id`.
+  /// Adds a strip to partition `id` (one with no boundary line of its own: a sheet partition's).
   void add(int id, int singularity, Strip st) {
     if (id < 0 || id >= net_.partitions) return;
     auto& ps = out_.partition.surfaces[id];
@@ -261,11 +261,9 @@ class Projector {
   void record(BoundaryLine bl, const std::vector<Vec3>& line_kept) {
     if (bl.points.size() < 2) return;
     if (bl.partition >= 0 && bl.partition < net_.partitions) {
-      auto& ps = out_.partition.surfaces[bl.partition];
-      if (ps.singularity < 0) ps.singularity = bl.singularity;
-      add_strip(ps, line_kept, bl.points, tiny_);
+      const auto& ps = out_.partition.surfaces[bl.partition];
       if (bl.streamline >= 0) out_.piece_of_strip[{ps.id, static_cast<int>(ps.strips.size())}] = bl.streamline;
-      ps.strips.push_back({line_kept, bl.points});
+      add(bl.partition, bl.singularity, {line_kept, bl.points});
     }
     out_.partition.boundary_lines.push_back(std::move(bl));
   }
