@@ -49,12 +49,12 @@ std::optional<Eigen::Vector3d> closest_on_generator(const medial::Generator& g, 
   } else {
     for (int v : g.members) vertices.insert(v);
   }
-  // Edges and vertices only matter where no face foot exists or they are closer.
-  if (g.kind != EntityKind::Face || !best) {
-    for (int e : edges)
-      if (const auto foot = exact.project_to_edge(EdgeId(e), p)) offer(foot->point);
-    for (int v : vertices) offer(model.vertices[v].point);
-  }
+  // Edges and vertices matter where no face foot exists, or where they are closer: where the
+  // nearest point of the face's surface lies just outside its trimmed domain (on its border),
+  // the foot found may be another extremum, far across it (a sphere's other side).
+  for (int e : edges)
+    if (const auto foot = exact.project_to_edge(EdgeId(e), p)) offer(foot->point);
+  for (int v : vertices) offer(model.vertices[v].point);
   return best;
 }
 

@@ -115,6 +115,27 @@ double distance_to_edges(const medial::MedialObject& mo, const Vec3& x) {
   return best;
 }
 
+/// Distance from x to the border of surface s's mesh away from the solid's boundary (its edges
+/// used by one triangle, whose ends' balls are larger than `min_radius`): where the sheet meets
+/// another that goes on from it tangentially, a seam the medial stage keeps no medial edge for.
+double distance_to_inner_border(const medial::MedialObject& mo, const medial::MedialSurface& s, const Vec3& x,
+                                double min_radius) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [e, n] : uses) {
+    if (n != 1) continue;
+    const auto& pa = mo.points[s.points[e.first]];
+    const auto& pb = mo.points[s.points[e.second]];
+    if (pa.radius <= min_radius || pb.radius <= min_radius) continue;
+    const Vec3 ab = pb.position - pa.position;
+    const double t = std::clamp((x - pa.position).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+    best = std::min(best, (pa.position + t * ab - x).norm());
+  }
+  return best;
+}
+
 }  // namespace
 
 int frame_turning_index(const medial::MedialPoint& p, const std::vector<std::vector<Vec3>>& directions,
@@ -240,7 +261,8 @@ Singularities find_singularities(const medial::MedialObject& mo, const crossfiel
         extent = std::max(extent, (centroid(u) - mean).norm());
       }
       const Vec3 c = centroid(t);
-      if (distance_to_edges(mo, c) < params.border_distance * mo.spacing) {
+      if (std::min(distance_to_edges(mo, c), distance_to_inner_border(mo, s, c, mo.spacing)) <
+          params.border_distance * mo.spacing) {
         ++out.border_points;
         continue;
       }

@@ -228,11 +228,16 @@ class Tracer {
   }
 
   /// The generators of s2 that the piece's associated generators `assoc` hand on at the seam
-  /// point x: the same ones, or one touched at the same foot (at the end of a concave edge's
-  /// sheet, the ball touches the edge and the face it bounds at one point: the partition
-  /// surface goes on from the edge's strip to the face's).
-  std::vector<int> shared_generators(MedialSurfaceId s2, const std::vector<int>& assoc, const Vec3& x, double r) const {
+  /// point x (x2: its nearest point on s2, where the seam is one the medial stage kept no edge
+  /// for and the two meshes stop short of it): the same ones, or one touched at the same foot.
+  /// At the end of a concave edge's sheet, the ball touches the edge and the face it bounds at
+  /// one point: the partition surface goes on from the edge's strip to the face's. Two faces
+  /// touched at one point meet there tangentially (a sphere on a cylinder): it goes on from
+  /// one's strip to the other's.
+  std::vector<int> shared_generators(MedialSurfaceId s2, const std::vector<int>& assoc, const Vec3& x, const Vec3& x2,
+                                     double r) const {
     std::vector<int> shared;
+    auto is_face = [&](int g) { return mo_.generators[g].kind == EntityKind::Face; };
     for (int g2 : generators(s2)) {
       if (g2 < 0) continue;
       if (std::find(assoc.begin(), assoc.end(), g2) != assoc.end()) {
@@ -240,7 +245,8 @@ class Tracer {
         continue;
       }
       for (int g : assoc)
-        if ((bounds(g, g2) || bounds(g2, g)) && same_foot(g, g2, x, r)) {
+        if ((bounds(g, g2) || bounds(g2, g) || (is_face(g) && is_face(g2))) &&
+            (same_foot(g, g2, x, r) || same_foot(g, g2, x2, r))) {
           shared.push_back(g2);
           break;
         }
@@ -1146,6 +1152,21 @@ class Tracer {
       if (q && (q->point - p.x).norm() < best_d)
         best_d = (q->point - p.x).norm(), best_e = eid, best_x = q->point, best_tangent = q->tangent;
     }
+    // A medial edge more than twice as far as another surface that is not on it is not the seam
+    // the piece reached: that one is a seam the medial stage kept no edge for (the sheets meet
+    // tangentially there), and the edge's foot lies off to one side (s10o: the arc 0.9 away,
+    // where the trace had reached the side y = 0 of the wedge's quarter).
+    if (best_e.valid() && best_d <= seam_distance && best_d > 2 * m.mean_edge) {
+      const auto& on_edge = mo_.edges[best_e.index()].surfaces;
+      for (size_t k = 0; k < mo_.surfaces.size() && best_e.valid(); ++k) {
+        const MedialSurfaceId s2(static_cast<int>(k));
+        if (s2 == s || std::find(on_edge.begin(), on_edge.end(), s2) != on_edge.end()) continue;
+        const SurfacePoint q = closest_point(mesh(s2), p.x);
+        if (q.triangle >= 0 && (q.x - p.x).norm() < 0.5 * best_d) {
+          best_e = MedialEdgeId(), best_d = 1e300, best_x = p.x, best_tangent = Vec3::Zero();
+        }
+      }
+    }
     std::vector<MedialSurfaceId> next;
     if (best_e.valid() && best_d <= seam_distance) {
       next = mo_.edges[best_e.index()].surfaces;
@@ -1167,6 +1188,9 @@ class Tracer {
         end_on_boundary(piece, end);
         return;
       }
+      // The surfaces that come nearest (within a mesh edge of the nearest): the sheet the
+      // piece's own goes on into there, not others that merely come within reach.
+      std::vector<std::pair<double, MedialSurfaceId>> near;
       for (size_t k = 0; k < mo_.surfaces.size(); ++k) {
         const MedialSurfaceId s2(static_cast<int>(k));
         if (s2 == s || !has_field(s2)) continue;
@@ -1176,8 +1200,11 @@ class Tracer {
         // surface goes on smoothly into.
         if (near_boundary && p.triangle >= 0 && std::abs(m.normal[p.triangle].dot(mesh(s2).normal[q.triangle])) < 0.85)
           continue;
-        next.push_back(s2);
+        near.push_back({(q.x - p.x).norm(), s2});
       }
+      const double nearest = near.empty() ? 0 : std::min_element(near.begin(), near.end())->first;
+      for (const auto& [d, s2] : near)
+        if (d <= nearest + m.mean_edge) next.push_back(s2);
       best_x = p.x;
       if (next.empty() && near_boundary) {
         end_on_boundary(piece, end);
@@ -1213,7 +1240,9 @@ class Tracer {
     int joined_to = -1;
     for (MedialSurfaceId s2 : next) {
       if (s2 == s || (once_more && taken.count(s2))) continue;
-      const std::vector<int> shared = shared_generators(s2, assoc, best_x, r);
+      const SurfaceMesh& m2 = mesh(s2);
+      const SurfacePoint p2 = closest_point(m2, best_x);
+      const std::vector<int> shared = shared_generators(s2, assoc, best_x, p2.triangle >= 0 ? p2.x : best_x, r);
       if (shared.empty()) continue;
       if (!has_field(s2)) {
         // The trace has nowhere to go on: a dangling end of the network.
@@ -1225,8 +1254,6 @@ class Tracer {
         net_.streamlines[id].why = "continues into a surface without a cross field";
         continue;
       }
-      const SurfaceMesh& m2 = mesh(s2);
-      const SurfacePoint p2 = closest_point(m2, best_x);
       if (p2.triangle < 0 || (p2.x - best_x).norm() > seam_distance) continue;
       // Crossing where a piece already crossed into s2 (a trace looping around a junction, or
       // two reaching the same seam point) joins that piece instead of tracing it again. Carried

@@ -96,6 +96,25 @@ std::vector<std::string> coincident_strips(const partition::Partition& part, dou
   return out;
 }
 
+/// Each Type-2 point has as many streamlines as its valence (3 or 5 by its sign); each carried
+/// Type-1 line that many at each end seeded on a medial vertex.
+void expect_streamlines_by_valence(const Cached& c, const std::string& model) {
+  const auto& net = c.run.network;
+  const auto& sing = c.run.fields.singularities;
+  ASSERT_EQ(net.roots.size(), sing.lines.size()) << model;
+  for (size_t l = 0; l < sing.lines.size(); ++l) {
+    const auto& line = sing.lines[l];
+    const int valence = 4 - line.index;
+    if (line.type == network::SingularityType::Type2) {
+      EXPECT_EQ(static_cast<int>(net.roots[l].size()), valence) << model << ": line " << l;
+    } else if (!line.surface.valid() && line.edge.valid()) {
+      // Ends at a medial vertex are seeded (an end inside a medial edge, where the line
+      // enters a surface, or on the boundary is not).
+      EXPECT_EQ(static_cast<int>(net.roots[l].size()), net.seeded_ends[l] * valence) << model << ": line " << l;
+    }
+  }
+}
+
 }  // namespace
 
 class NetworkOnEveryModel : public ::testing::TestWithParam<std::string> {};
@@ -169,21 +188,7 @@ TEST_P(NetworkOnEveryModel, EveryStreamlineEndsSomewhereValid) {
 // (the flip prism's; see PartitionSheets). This can fail: each needs a surface there holding
 // its generator.
 TEST_P(NetworkOnEveryModel, SingularitiesHaveTheirStreamlines) {
-  const auto& c = network_run(GetParam());
-  const auto& net = c.run.network;
-  const auto& sing = c.run.fields.singularities;
-  ASSERT_EQ(net.roots.size(), sing.lines.size());
-  for (size_t l = 0; l < sing.lines.size(); ++l) {
-    const auto& line = sing.lines[l];
-    const int valence = 4 - line.index;
-    if (line.type == network::SingularityType::Type2) {
-      EXPECT_EQ(static_cast<int>(net.roots[l].size()), valence) << "line " << l;
-    } else if (!line.surface.valid() && line.edge.valid()) {
-      // Ends at a medial vertex are seeded (an end inside a medial edge, where the line
-      // enters a surface, or on the boundary is not).
-      EXPECT_EQ(static_cast<int>(net.roots[l].size()), net.seeded_ends[l] * valence) << "line " << l;
-    }
-  }
+  expect_streamlines_by_valence(network_run(GetParam()), GetParam());
 }
 
 // Streamlines lie on their medial surface (those run along a medial edge, on its border, are
@@ -282,7 +287,8 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
                          });
 
 // The generic HexMe models not in the list above. Their networks are complete (no dangling
-// end since the medial stage's sheets lost their holes on i10o) and their boundary lines lie on
+// end since the medial stage's sheets lost their holes on i10o; every singularity has its
+// streamlines) and their boundary lines lie on
 // the boundary, but a few boundary-line points are not one ball radius from their medial point
 // (s10o: pieces continued next to the cylinder's near-degenerate axis; i10o: two pieces ending
 // on the boundary 25 units from their boundary line's end), so the parametrised tests above
@@ -296,14 +302,16 @@ INSTANTIATE_TEST_SUITE_P(Network, NetworkOnEveryModel, ::testing::ValuesIn(netwo
 // seam over its hole lie on it: traced on its sheet, 35 of their feet on the slope face
 // across the seam were off; s10o 11 since its medial object has no sheets between a generator
 // and one in its closure; s10o 9 and i10o 3 since pieces running into a concave edge's end
-// stop there).
+// stop there; s10o 7 and i10o 1 since traces reaching a seam go on there rather than from a
+// medial edge farther away).
 TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
-  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 9}, {"i10o_simp.step", 3}};
+  const std::map<std::string, int> most_off = {{"s10o_cyl_cutsphere.step", 7}, {"i10o_simp.step", 1}};
   for (const auto& [model, most] : most_off) {
     const auto& c = network_run(test::model_path("hexme/" + model));
     const auto& net = c.run.network;
     const auto& mo = c.run.fields.medial.medial;
     EXPECT_EQ(net.dangling, 0) << model;
+    expect_streamlines_by_valence(c, model);
     EXPECT_LE(c.run.partition.max_boundary_gap, 1e-3) << model;
     // The points left out of their boundary lines (their nearest point on the generator
     // jumped far away) count as off too.
@@ -325,80 +333,75 @@ TEST(NetworkKnownGaps, CompleteNetworksWithAFewBoundaryLinesOff) {
   }
 }
 
-// The HexMe models whose partition surfaces do not close yet, nor all meet along shared lines:
-// a ratchet on their open border (diagonals) and crossing pairs while they are worked on (in
-// session 11: s10o 2.09 and 8, s14o 1.61 and 4, i10o 1.63 and 10; i10o then 0.41 and 2 once
-// its entering lines were met by streamlines, joined across its plate and carried on across
-// seams, and its carried lines' transitions closed; then s10o 1.60 and 6, s14o 0.83 and 2,
-// i10o 0.10 and 1 once closed pieces went on across seams onto the generator closing them,
-// and pieces crossing a sheet towards each other became one line; i10o's last crossing went
-// with the feet that jumped to the far side of its rib's curved face, Partition::off_feet;
-// then s10o 1.00 and i10o 0.060 once a face's foot at a seam moved onto the concave edge's
-// foot next to it; i10o 0.022 once a closed piece carried on across a seam stopped joining a
-// piece that entered the next sheet 2.7 units along the seam; i10o 0.004 once pieces crossed
-// the seams where one smooth sheet changes generator without a medial edge; then s10o 0.86
-// and 4, s14o 1 crossing, i10o 0.088 once two pieces on one medial line stopped both being
-// projected onto the same generators: i10o's 0.004 had counted two strips in one place as
-// closing each other's ends; i10o 0 and 0 since pieces that set off along a seam keep to the
-// generators shared across it and take those carried on along it, see NetworkSeams; s14o 0
-// and 1 since a piece reaching a seam is no longer joined to one of another partition surface
-// that entered the next sheet across another medial edge nearby: three such joins near the
-// cube's centre had left strips stopping at their seams; s14o 0 and 0 since a piece that runs
-// along an earlier one all the way, both joined to the same piece, adds no strips where that
-// one has them: four of a singular point's five separatrices next to a seam ran into one piece;
-// s10o 0.16 and 4 since the medial stage stopped making sheets between a generator and one in
-// its closure: three strips in the planes x = 0 and y = 0 where the sheets around the wedge's
-// corner change their nearest entity, which had carried streamlines across the solid; s10o
-// 0.013 since all the continuations at a seam point go to the foot their piece moved to where
-// it lies on their generators too; s10o 0 since a piece running into a concave edge's end
-// stops there; s10o 0 and 3 since a piece along a seam has the points where others crossed
-// that seam: the line along the arc z = 2.5 and the streamline crossing it there).
-TEST(NetworkKnownGaps, OpenBorderAndCrossingsOfTheModelsThatDoNotCloseYet) {
-  const std::map<std::string, std::pair<double, size_t>> most = {
-      {"s10o_cyl_cutsphere.step", {0, 3}}, {"s14o_cube_corner_sub_sphere.step", {0, 0}}, {"i10o_simp.step", {0, 0}}};
-  for (const auto& [model, limit] : most) {
+// The generic HexMe models outside network_inputs() (a few of their boundary-line points are
+// off, above) close too: their partition surfaces end on the boundary or on each other, and meet
+// only along shared lines. This was a ratchet while they were worked on: in session 11 s10o
+// had 2.09 diagonals of open border and 8 crossing pairs, s14o 1.61 and 4, i10o 1.63 and 10.
+// i10o closed once its entering lines were met by streamlines and carried on across seams, its
+// carried lines' transitions closed, closed pieces went on across seams onto the generator
+// closing them, pieces crossed the seams where one smooth sheet changes generator without a
+// medial edge, and pieces setting off along a seam kept to the generators shared across it.
+// s14o closed once a piece reaching a seam stopped joining one of another partition surface
+// that entered the next sheet across another medial edge, and a piece running along an earlier
+// one all the way added no strips where that one has them. s10o closed once its medial object
+// had no sheets between a generator and one in its closure, the continuations at a seam point
+// went to their piece's moved foot, pieces running into a concave edge's end stopped there, and
+// a piece along a seam had the points where others crossed it (0 and 3); its last crossings
+// went once traces reaching a tangent seam went on there rather than from a medial edge 0.9
+// away, and a singular point 0.08 from such a seam was dropped as a border point.
+TEST(PartitionOpenBorder, CurvedHexMeModelsCloseWithoutCrossings) {
+  for (const std::string model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
     const auto& run = network_run(test::model_path("hexme/" + model)).run;
     const auto& p = run.partition;
-    const double open = p.open.length / run.fields.medial.boundary.diagonal;
-    std::cout << model << ": open " << open << " diagonals, " << p.crossings.size() << " crossing pairs\n";
-    EXPECT_LE(open, limit.first) << model;
-    EXPECT_LE(p.crossings.size(), limit.second) << model;
+    EXPECT_EQ(p.open.length, 0) << model << ": surface " << p.open.worst_surface << " ends " << p.open.worst
+                                << " inside at " << p.open.worst_at.transpose();
+    EXPECT_TRUE(p.crossings.empty()) << model << ": " << p.crossings.size() << " crossing pairs";
     // Two pieces tracing one medial line towards each other (i10o's rib top) give it one strip
     // per generator, not two in one place (which had also hidden open border: each covered
-    // the other's end segments). s10o's two: a line going round the cylinder's axis comes
-    // back along its own first piece on the next sheet.
-    const auto twice = coincident_strips(p, 1e-4 * run.fields.medial.boundary.diagonal);
-    for (const auto& pair : twice) std::cout << "  two strips in one place: " << pair << "\n";
-    EXPECT_LE(twice.size(), model == "s10o_cyl_cutsphere.step" ? 2u : 0u) << model;
+    // the other's end segments). s10o had two until its traces stopped turning along the
+    // sides of the wedge's quarter: a line going round the cylinder's axis came back along
+    // its own first piece on the next sheet.
+    for (const auto& pair : coincident_strips(p, 1e-4 * run.fields.medial.boundary.diagonal))
+      ADD_FAILURE() << model << ": two strips in one place: " << pair;
   }
 }
 
 // A sheet may go on smoothly into another one where the nearest boundary entity changes: on
-// i10o's plate the face y = 0 ends where the half-disc's cylinder takes over, and the top face
-// z = 0 ends at its concave edge under the rib. The medial stage keeps no medial edge there,
-// and the sheets' balls are small (the plate is 8 thick): a piece reaching such a border is
-// not at the boundary, it goes on into the sheet continuing its own. Every piece that ends on
-// the boundary ends at it.
+// i10o's plate (8 thick) the top face z = 0 ends at its concave edge under the rib, and the
+// sheet between the plate's faces goes on into the one between the bottom and the rib's slope.
+// The medial stage keeps no medial edge there: a piece reaching such a border goes on into the
+// sheet continuing its own, where it reached it (its continuation starts within a mesh edge of
+// the piece's end). Every piece that ends on the boundary ends at it. (Until the traces
+// stopped jumping to a medial edge farther away, two of i10o's pieces also crossed such
+// borders next to the boundary, where its plate's face y = 0 ends at the half-disc's cylinder;
+// no model's piece now comes there.)
 TEST(NetworkSeams, SmoothSheetsMeetingWithoutAMedialEdgeAreCrossed) {
-  const auto& c = network_run(test::model_path("hexme/i10o_simp.step"));
-  const auto& net = c.run.network;
-  const auto& mo = c.run.fields.medial.medial;
-  int across = 0;
-  for (size_t i = 0; i < net.streamlines.size(); ++i) {
-    const auto& sl = net.streamlines[i];
-    if (sl.end == LineEnd::Boundary) {
-      EXPECT_LT(c.exact->distance_to_boundary_fast(sl.polyline.back()), 0.5 * mo.spacing)
-          << "piece " << i << " ends at " << sl.polyline.back().transpose();
+  for (const std::string model : {"i10o_simp.step", "s10o_cyl_cutsphere.step"}) {
+    const auto& c = network_run(test::model_path("hexme/" + model));
+    const auto& net = c.run.network;
+    const auto& mo = c.run.fields.medial.medial;
+    int across = 0;
+    for (size_t i = 0; i < net.streamlines.size(); ++i) {
+      const auto& sl = net.streamlines[i];
+      if (sl.end == LineEnd::Boundary) {
+        EXPECT_LT(c.exact->distance_to_boundary_fast(sl.polyline.back()), 0.5 * mo.spacing)
+            << "piece " << i << " ends at " << sl.polyline.back().transpose();
+      }
+      if (sl.end != LineEnd::MedialEdge || sl.end_target >= 0) continue;
+      // Continued where no medial edge is (end_target −1).
+      const double edge = network::build_surface_mesh(mo, sl.surface).mean_edge;
+      for (int ch : sl.children) {
+        const auto& child = net.streamlines[ch];
+        EXPECT_NE(child.surface, sl.surface);
+        if (child.polyline.size() < 2) continue;
+        EXPECT_LT((child.polyline[1] - sl.polyline.back()).norm(), 2 * edge) << model << ": piece " << ch;
+        ++across;
+      }
     }
-    if (sl.end != LineEnd::MedialEdge || sl.end_target >= 0) continue;
-    // Continued where no medial edge is (end_target −1), from a ball near the boundary.
-    for (int ch : sl.children) {
-      const auto& child = net.streamlines[ch];
-      EXPECT_NE(child.surface, sl.surface);
-      across += !child.polyline.empty() && sl.radius.back() < 3 * mo.spacing;
-    }
+    // i10o: the lines along the plate from its four singular points, under the rib; s10o: the
+    // separatrices reaching the sides of the wedge's quarter (NetworkSeams.TracesReaching…).
+    EXPECT_GE(across, model == "i10o_simp.step" ? 4 : 2) << model;
   }
-  EXPECT_GE(across, 2);
 }
 
 // A piece whose partition surface ends at its medial line is projected onto its sheet's other
@@ -433,9 +436,12 @@ TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
 // of the solid on both generators, where their feet do not meet along a convex edge. A piece
 // ending on the boundary within two spacings of such a vertex ends at it (its strips then end
 // on the boundary: s10o's last open border, 0.2 long, was the end segment of a piece stopped
-// 0.2 short of where the wedge's edge z = 5 meets the cylinder).
+// 0.2 short of where the wedge's edge z = 5 meets the cylinder). That piece, and one of i10o's
+// that ended at such a vertex, came there after a trace had jumped to a medial edge farther
+// away than the seam it reached; since traces go on where they reach a seam, no piece of these
+// models runs into such a vertex, and none ends near one.
 TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
-  for (const char* model : {"s10o_cyl_cutsphere.step", "i10o_simp.step"}) {
+  for (const char* model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
     const auto& c = network_run(test::model_path(std::string("hexme/") + model));
     const auto& mo = c.run.fields.medial.medial;
     const auto& b = c.run.fields.medial.boundary;
@@ -465,7 +471,7 @@ TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
             << model << ": piece ends " << d << " from a vertex on both its generators";
       }
     }
-    EXPECT_GT(at_corner, 0) << model;
+    std::cout << model << ": " << at_corner << " pieces end at a vertex on both their generators\n";
   }
 }
 
@@ -566,36 +572,137 @@ TEST(NetworkSeams, LinesAlongASeamHaveItsCrossingPoints) {
   EXPECT_GT(shared, 0);
 }
 
-// A continuation that sets off along the seam it crosses (within 25°) carries the partition
-// surface along the seam. On i10o the two lines up the slope face x–z turn along the seam over
-// the hole, where the ball touches both slope faces and the hole: the piece along it keeps the
-// hole (shared across the seam) and takes the slope face carried on along it in the closing
-// round, so that its strips follow the arriving ones'. It used to take the other slope face
-// too (the sheet's other generator, for closing): a strip 18 units long whose two ends
-// nothing covered, i10o's whole open border (0.088 diagonals). Its partition surfaces close
-// now, with no crossing.
-TEST(NetworkSeams, PiecesAlongASeamFollowItTogether) {
-  const auto& c = network_run(test::model_path("hexme/i10o_simp.step"));
+// s10o's wedge leaves a quarter of the cylinder under the face z = 5 (x, y > 0): its mid-sheet
+// z = 2.5 has one negative Type-2 point, whose three separatrices run to the arc and to the
+// sides x = 0 and y = 0. Those sides are no medial edge: there the sheet goes on tangentially
+// into the sheets between the bottom and the wedge's concave edges. A trace reaching such a
+// side went on from the nearest medial edge within half a ball radius instead (the arc, 0.9
+// away), and the line turned along the side to it: two of the three separatrices ended on the
+// arc, and one's partition surface crossed the plane y = 0's. They go on where they reach the
+// side, into the sheet continuing theirs.
+TEST(NetworkSeams, TracesReachingATangentSeamCrossItThere) {
+  const auto& c = network_run(test::model_path("hexme/s10o_cyl_cutsphere.step"));
   const auto& net = c.run.network;
   const auto& mo = c.run.fields.medial.medial;
-  EXPECT_EQ(c.run.partition.open.length, 0);
-  EXPECT_EQ(c.run.partition.crossings.size(), 0u);
-  int along = 0, together = 0;
+  const auto& lines = c.run.fields.singularities.lines;
+  int line = -1;
+  for (size_t l = 0; l < lines.size(); ++l) {
+    const Eigen::Vector3d x = singular_point(lines[l]);
+    if (lines[l].type == network::SingularityType::Type2 && std::abs(x.z() - 2.5) < 0.1 && x.x() > 0.5 && x.y() > 0.5)
+      line = static_cast<int>(l);
+  }
+  ASSERT_GE(line, 0);
+  int on_arc = 0, on_side = 0;
   for (const auto& s : net.streamlines) {
-    if (!s.along_seam) continue;
-    ++along;
-    // Onto generators the ball touches at its start (the seam point), not onto its sheet's
-    // other generator unless touched there.
-    const auto& start = s.polyline.front();
-    for (int g : s.associated) {
-      const auto foot = network::closest_on_generator(mo.generators[g], c.run.fields.medial.boundary, *c.exact, start);
-      ASSERT_TRUE(foot.has_value());
-      EXPECT_NEAR((*foot - start).norm(), s.radius.front(), 0.05 * s.radius.front() + mo.spacing);
+    if (s.parent >= 0 || s.singularity != line) continue;
+    const Eigen::Vector3d x = s.polyline.back();
+    if (std::abs(std::hypot(x.x(), x.y()) - 2.5) < mo.spacing) {
+      ++on_arc;
+    } else if (std::min(std::abs(x.x()), std::abs(x.y())) < 0.5 * mo.spacing) {
+      ++on_side;
+      EXPECT_EQ(s.end, LineEnd::MedialEdge) << x.transpose();
+      EXPECT_FALSE(s.children.empty()) << x.transpose();
+    } else {
+      ADD_FAILURE() << "a separatrix ends at " << x.transpose();
     }
-    together += s.associated.size() >= 2;
+  }
+  EXPECT_EQ(on_arc, 1);
+  EXPECT_EQ(on_side, 2);
+}
+
+// A piece counted on an earlier piece's medial line (Partition::same_line: no strips of its own
+// onto the generators that one has) runs along it, not into it. A piece shorter than the join
+// distance that runs straight into another line (a T-junction) lies within a third of its ball
+// radius of that line all the way too: counted on it, it would lose its strips and leave the
+// other partition surfaces' ends there open (while s10o's traces were being mended, one 0.5
+// long did, and left 0.16 diagonals open).
+TEST(PartitionSameLine, PiecesOnAnEarlierLineRunAlongIt) {
+  std::vector<std::string> inputs = network_inputs();
+  for (const char* m : {"s10o_cyl_cutsphere.step", "i10o_simp.step"}) inputs.push_back(test::model_path(std::string("hexme/") + m));
+  size_t pairs = 0;
+  for (const auto& in : inputs) {
+    const auto& run = network_run(in).run;
+    for (const auto& [piece, earlier] : run.partition.same_line) {
+      const auto& a = run.network.streamlines[piece].polyline;
+      const auto& b = run.network.streamlines[earlier].polyline;
+      ASSERT_GE(a.size(), 2u);
+      // The direction of b where it passes nearest a's middle.
+      const Eigen::Vector3d mid = a[a.size() / 2];
+      double best = 1e300;
+      Eigen::Vector3d tangent = Eigen::Vector3d::Zero();
+      for (size_t k = 0; k + 1 < b.size(); ++k) {
+        const Eigen::Vector3d e = b[k + 1] - b[k];
+        const double t = std::clamp((mid - b[k]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+        if ((b[k] + t * e - mid).norm() < best) best = (b[k] + t * e - mid).norm(), tangent = e.normalized();
+      }
+      const Eigen::Vector3d chord = (a.back() - a.front()).normalized();
+      EXPECT_GT(std::abs(chord.dot(tangent)), std::cos(std::acos(-1.0) / 4))
+          << in << ": piece " << piece << " counted on piece " << earlier << "'s line";
+      ++pairs;
+    }
+    if (in.find("s10o") != std::string::npos) {
+      EXPECT_EQ(run.partition.open.length, 0);
+    }
+  }
+  EXPECT_GT(pairs, 0u);  // s14o's separatrices along one piece, and the retraced twins
+}
+
+// The foot of a point on a face generator is the face's nearest point. Where the nearest point
+// of the face's surface lies just outside its trimmed domain (on its border), the projection
+// finds another extremum inside it: from s10o's sheets near z = 5, the sphere's far side,
+// 7.8 away instead of 2.2. Such a point's foot is on the face's border, so no point of its
+// edges may be nearer than the foot.
+TEST(NetworkLookup, FootOnAFaceIsItsNearestPoint) {
+  const auto& c = network_run(test::model_path("hexme/s10o_cyl_cutsphere.step"));
+  const auto& mo = c.run.fields.medial.medial;
+  const auto& b = c.run.fields.medial.boundary;
+  int on_border = 0;
+  for (size_t i = 0; i < mo.points.size(); i += 7) {
+    const Eigen::Vector3d& x = mo.points[i].position;
+    for (const auto& g : mo.generators) {
+      if (g.kind != EntityKind::Face) continue;
+      const auto foot = network::closest_on_generator(g, b, *c.exact, x);
+      ASSERT_TRUE(foot.has_value());
+      const double d = (*foot - x).norm();
+      double nearest_edge = 1e300;
+      for (int f : g.members)
+        for (EdgeId e : b.faces[f].edges)
+          if (const auto q = c.exact->project_to_edge(e, x)) nearest_edge = std::min(nearest_edge, q->distance);
+      EXPECT_LE(d, nearest_edge + 1e-9 * b.diagonal) << "at " << x.transpose();
+      on_border += d >= nearest_edge - 1e-9 * b.diagonal;
+    }
+  }
+  EXPECT_GT(on_border, 0);
+}
+
+// A continuation that sets off along the seam it crosses (within 25°) carries the partition
+// surface along the seam, projected onto the generators the ball touches at its start (the
+// seam point), not onto its sheet's other generator unless touched there. On i10o the two
+// lines up the slope face x–z used to turn along the seam over the hole, and the piece along
+// it took the other slope face too: a strip 18 units long whose ends nothing covered, i10o's
+// whole open border (0.088 diagonals). (They turned there because their traces had jumped to
+// that medial edge from the seam they reached, 2.9 and 2.5 away; they now cross that seam, and
+// only s14o has pieces along a seam.) i10o's partition surfaces close, with no crossing.
+TEST(NetworkSeams, PiecesAlongASeamFollowItTogether) {
+  int along = 0;
+  for (const char* model : {"i10o_simp.step", "s14o_cube_corner_sub_sphere.step", "s10o_cyl_cutsphere.step"}) {
+    const auto& c = network_run(test::model_path(std::string("hexme/") + model));
+    const auto& net = c.run.network;
+    const auto& mo = c.run.fields.medial.medial;
+    EXPECT_EQ(c.run.partition.open.length, 0) << model;
+    EXPECT_EQ(c.run.partition.crossings.size(), 0u) << model;
+    for (const auto& s : net.streamlines) {
+      if (!s.along_seam) continue;
+      ++along;
+      const auto& start = s.polyline.front();
+      for (int g : s.associated) {
+        const auto foot = network::closest_on_generator(mo.generators[g], c.run.fields.medial.boundary, *c.exact, start);
+        ASSERT_TRUE(foot.has_value());
+        EXPECT_NEAR((*foot - start).norm(), s.radius.front(), 0.05 * s.radius.front() + mo.spacing) << model;
+      }
+    }
   }
   EXPECT_GT(along, 0);
-  EXPECT_GT(together, 0);  // the hole and the slope face it was carried on onto
   // Not one sampling's luck (seeds 2–4 close too; seed 2 tested).
   app::NetworkOptions opt;
   opt.fields.medial.check_stride = 50;
@@ -870,6 +977,43 @@ TEST(NetworkSingularities, PointsOnASheetBorderAreDropped) {
   }
   EXPECT_TRUE(c.run.partition.crossings.empty()) << c.run.partition.crossings.size() << " pairs";
   EXPECT_EQ(c.run.partition.open.length, 0);
+}
+
+// Nor is a singular point within that distance of a border of its sheet that is no medial edge
+// (where the sheet goes on tangentially into another, away from the boundary): s10o had a
+// positive point 0.08 from where its sheet of the sphere and the wedge's face x = 0 meets the
+// one of the sphere and the wedge's axis edge (y = 0), next to where the sheets around the
+// wedge's corner all meet. Three of its five separatrices reached that seam within 0.16 and
+// their partition surfaces crossed each other (2 pairs).
+TEST(NetworkSingularities, NoPointOnASheetBorderWithoutAMedialEdge) {
+  std::vector<std::string> inputs = network_inputs();
+  for (const char* m : {"s10o_cyl_cutsphere.step", "i10o_simp.step"}) inputs.push_back(test::model_path(std::string("hexme/") + m));
+  const double within = network::SingularityParams{}.border_distance;
+  for (const auto& in : inputs) {
+    const auto& c = network_run(in);
+    const auto& mo = c.run.fields.medial.medial;
+    for (const auto& l : c.run.fields.singularities.lines) {
+      if (l.type != network::SingularityType::Type2) continue;
+      const auto& s = mo.surfaces[l.surface.index()];
+      std::map<std::pair<int, int>, int> uses;
+      for (const auto& t : s.triangles)
+        for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+      const Eigen::Vector3d x = singular_point(l);
+      double d = 1e300;
+      for (const auto& [e, n] : uses) {
+        const auto& pa = mo.points[s.points[e.first]];
+        const auto& pb = mo.points[s.points[e.second]];
+        if (n != 1 || pa.radius <= mo.spacing || pb.radius <= mo.spacing) continue;
+        const Eigen::Vector3d ab = pb.position - pa.position;
+        const double t = std::clamp((x - pa.position).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+        d = std::min(d, (pa.position + t * ab - x).norm());
+      }
+      EXPECT_GE(d, within * mo.spacing) << in << ": singular point " << x.transpose();
+    }
+  }
+  const auto& s10o = network_run(test::model_path("hexme/s10o_cyl_cutsphere.step")).run;
+  EXPECT_GT(s10o.fields.singularities.border_points, 0);
+  EXPECT_TRUE(s10o.partition.crossings.empty());
 }
 
 // The open-border measure: a strip whose medial line is in the air is open along it; a second
