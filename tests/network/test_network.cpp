@@ -541,7 +541,9 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
 // crossed that seam (their ends there): their partition surfaces then meet along the segments
 // from that point to its feet, which both have. On s10o the line along the arc z = 2.5 under
 // the wedge and the streamline crossing the arc halfway had strips crossing each other's
-// triangles there (a crossing pair).
+// triangles there (a crossing pair). That line came from a trace that had jumped to the arc
+// from the side of the wedge's quarter it reached; now only s14o has lines along a seam that
+// others cross.
 TEST(NetworkSeams, LinesAlongASeamHaveItsCrossingPoints) {
   int shared = 0;
   for (const char* model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
