@@ -129,9 +129,7 @@ double distance_to_inner_border(const medial::MedialObject& mo, const medial::Me
     const auto& pa = mo.points[s.points[e.first]];
     const auto& pb = mo.points[s.points[e.second]];
     if (pa.radius <= min_radius || pb.radius <= min_radius) continue;
-    const Vec3 ab = pb.position - pa.position;
-    const double t = std::clamp((x - pa.position).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
-    best = std::min(best, (pa.position + t * ab - x).norm());
+    best = std::min(best, (closest_on_segment(x, pa.position, pb.position) - x).norm());
   }
   return best;
 }

@@ -676,9 +676,7 @@ class Tracer {
         size_t at = 0;
         double best = 1e300;
         for (size_t k = 0; k + 1 < sl.polyline.size(); ++k) {
-          const Vec3 e = sl.polyline[k + 1] - sl.polyline[k];
-          const double t = std::clamp((x - sl.polyline[k]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
-          const double d = (sl.polyline[k] + t * e - x).norm();
+          const double d = (closest_on_segment(x, sl.polyline[k], sl.polyline[k + 1]) - x).norm();
           if (d < best) best = d, at = k + 1;
         }
         if (best > near || std::any_of(sl.polyline.begin(), sl.polyline.end(), [&](const Vec3& p) { return p == x; }))
@@ -899,11 +897,7 @@ class Tracer {
       // two meet rather than jumping up to r sideways onto the line's nearest point.
       const double reach = params_.step * m.mean_edge;
       double gap = 1e300;
-      for (size_t k : {*c - 1, *c}) {
-        const Vec3 a = o.polyline[k], ab = o.polyline[k + 1] - a;
-        const double t = ab.squaredNorm() > 0 ? std::clamp((p.x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-        gap = std::min(gap, (a + t * ab - p.x).norm());
-      }
+      for (size_t k : {*c - 1, *c}) gap = std::min(gap, (closest_on_segment(p.x, o.polyline[k], o.polyline[k + 1]) - p.x).norm());
       if (gap > reach) return Join::None;
       // Through it: both lines share the crossing point, which smoothing keeps in place.
       const int tri = triangles_[hit->piece][*c];

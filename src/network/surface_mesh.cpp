@@ -28,6 +28,11 @@ Vec3 closest_on_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3
   return a + ab * (vb / den) + ac * (vc / den);
 }
 
+Vec3 closest_on_segment(const Vec3& q, const Vec3& a, const Vec3& b) {
+  const Vec3 e = b - a;
+  const double t = std::clamp((q - a).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+  return a + t * e;
+}
 
 SurfaceMesh build_surface_mesh(const medial::MedialObject& mo, MedialSurfaceId sid) {
   const auto& s = mo.surfaces[sid.index()];

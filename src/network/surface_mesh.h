@@ -40,6 +40,9 @@ Eigen::Vector3d barycentric(const SurfaceMesh& m, int t, const Vec3& x);
 /// edge or inside), from the signs of the barycentric sub-determinants.
 Vec3 closest_on_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// \brief Closest point of segment (a, b) to q (a when the segment has no length).
+Vec3 closest_on_segment(const Vec3& q, const Vec3& a, const Vec3& b);
+
 /// \brief The closest point of the surface to q (brute force over the triangles).
 SurfacePoint closest_point(const SurfaceMesh& m, const Vec3& q);
 

@@ -358,11 +358,7 @@ int traced_before(const network::LineNetwork& net, int piece) {
   if (a.end != network::LineEnd::Streamline || a.end_target < 0 || a.polyline.size() < 2) return -1;
   auto distance_to_line = [](const Vec3& x, const std::vector<Vec3>& line) {
     double d = 1e300;
-    for (size_t k = 0; k + 1 < line.size(); ++k) {
-      const Vec3 e = line[k + 1] - line[k];
-      const double t = std::clamp((x - line[k]).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
-      d = std::min(d, (line[k] + t * e - x).norm());
-    }
+    for (size_t k = 0; k + 1 < line.size(); ++k) d = std::min(d, (network::closest_on_segment(x, line[k], line[k + 1]) - x).norm());
     return d;
   };
   for (int j = 0; j < piece; ++j) {
