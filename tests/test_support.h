@@ -1,5 +1,7 @@
 // Shared helpers for the tests: where the models are, and a cached medial run per model.
 #pragma once
+#include <unistd.h>
+
 #include <filesystem>
 #include <map>
 #include <string>
@@ -10,6 +12,12 @@
 namespace mhx::test {
 
 inline std::string model_path(const std::string& file) { return std::string(MEDIALHEX_MODELS_DIR) + "/" + file; }
+
+/// A path in the temporary directory that is this process's own (CTest runs tests in parallel,
+/// and two checkouts' test runs may share the directory): `name` prefixed with the process id.
+inline std::filesystem::path temp_path(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("medialhex_" + std::to_string(::getpid()) + "_" + name);
+}
 
 /// Built-in model specs every stage is tested on.
 inline std::vector<std::string> builtin_specs() {

@@ -46,7 +46,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("mhx_cli_" + name);
+  const fs::path d = fs::temp_directory_path() / ("mhx_cli_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d;
 }
@@ -210,14 +210,16 @@ TEST(Cli, ModelsListsEveryBuiltinWithParameters) {
 }
 
 TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
-  const fs::path tmp = fs::temp_directory_path();
-  std::ofstream(tmp / "mhx_empty.step").close();
-  std::ofstream(tmp / "mhx_garbage.step") << "ISO-10303-21;\nnonsense\n";
+  const std::string own = "mhx_" + std::to_string(::getpid());
+  const fs::path empty = fs::temp_directory_path() / (own + "_empty.step");
+  const fs::path garbage = fs::temp_directory_path() / (own + "_garbage.step");
+  std::ofstream(empty).close();
+  std::ofstream(garbage) << "ISO-10303-21;\nnonsense\n";
   const std::string models = MEDIALHEX_MODELS_DIR;
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"/no/such/file.step", "file not found"},
-      {(tmp / "mhx_empty.step").string(), "empty"},
-      {(tmp / "mhx_garbage.step").string(), "STEP"},
+      {empty.string(), "empty"},
+      {garbage.string(), "STEP"},
       {models + "/bad/open_shell.step", "open shell"},
       {models + "/bad/two_solids.step", "2 solids"},
       {models + "/bad/one_face.step", "no solid"},
@@ -236,9 +238,12 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
     EXPECT_NE(lines[0].find(what), std::string::npos) << lines[0];
     EXPECT_FALSE(fs::exists(out)) << input;
     // No temporary folder left beside it either.
+    const std::string staged = out.filename().string() + ".tmp";
     for (const auto& e : fs::directory_iterator(out.parent_path()))
-      EXPECT_EQ(e.path().filename().string().find(".mhx_cli_bad.tmp"), std::string::npos);
+      EXPECT_EQ(e.path().filename().string().find(staged), std::string::npos);
   }
+  fs::remove(empty);
+  fs::remove(garbage);
 }
 
 TEST(Cli, FailedRunKeepsThePreviousOutput) {

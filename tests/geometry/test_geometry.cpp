@@ -40,7 +40,7 @@ void expect_input_error(const std::string& spec, const std::string& what) {
 }
 
 std::string temp_file(const std::string& name, const std::string& content) {
-  const auto path = std::filesystem::temp_directory_path() / ("mhx_test_" + name);
+  const auto path = test::temp_path(name);
   std::ofstream(path) << content;
   return path.string();
 }
@@ -350,6 +350,8 @@ TEST(Geometry, BadInputGivesOneClearLine) {
   expect_input_error(temp_file("garbage.iges", "garbage"), "IGES");
   expect_input_error(temp_file("garbage.brep", "garbage"), "BREP");
   expect_input_error(temp_file("part.txt", "solid"), "unknown file type");
+  for (const char* f : {"empty.step", "garbage.step", "garbage.iges", "garbage.brep", "part.txt"})
+    std::filesystem::remove(test::temp_path(f));
   expect_input_error("builtin:nosuchmodel", "unknown built-in model");
   expect_input_error("builtin:box:lx=-1", "positive");
   expect_input_error("builtin:box:depth=3", "no parameter 'depth'");

@@ -534,7 +534,7 @@ TEST(HexMeshOutput, GmshReadsTheMeshBack) {
   const auto& run = pipeline_run("builtin:half_disc");
   ASSERT_TRUE(run.mesh.has_value());
   for (double version : {4.1, 2.2}) {
-    const auto path = std::filesystem::temp_directory_path() / ("medialhex-test-" + std::to_string(version) + ".msh");
+    const auto path = test::temp_path("mesh-" + std::to_string(version) + ".msh");
     std::ofstream(path) << hexmesh::write_msh(run.mesh->mesh, version);
     gmsh::initialize(0, nullptr, false);
     gmsh::option::setNumber("General.Terminal", 0);

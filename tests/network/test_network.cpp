@@ -1234,7 +1234,7 @@ TEST(PartitionOpenBorder, ClosesForOtherSamplingSeeds) {
 // taken from the sheet's mesh around the foot.
 TEST(NetworkRobustness, TinyRigidMotionsKeepTheNetwork) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "medialhex_test_moved";
+  const fs::path dir = test::temp_path("moved");
   fs::create_directories(dir);
   struct Motion {
     Eigen::Vector3d axis;
