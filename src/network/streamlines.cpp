@@ -1150,12 +1150,20 @@ class Tracer {
     // the piece reached: that one is a seam the medial stage kept no edge for (the sheets meet
     // tangentially there), and the edge's foot lies off to one side (s10o: the arc 0.9 away,
     // where the trace had reached the side y = 0 of the wedge's quarter).
+    // Each other surface's point nearest the piece's end, found once (a brute-force search).
+    std::vector<std::optional<SurfacePoint>> nearest_to_end(mo_.surfaces.size());
+    auto nearest_to = [&](MedialSurfaceId s2, const Vec3& x) {
+      if (x != p.x) return closest_point(mesh(s2), x);
+      auto& q = nearest_to_end[s2.index()];
+      if (!q) q = closest_point(mesh(s2), p.x);
+      return *q;
+    };
     if (best_e.valid() && best_d <= seam_distance && best_d > 2 * m.mean_edge) {
       const auto& on_edge = mo_.edges[best_e.index()].surfaces;
       for (size_t k = 0; k < mo_.surfaces.size() && best_e.valid(); ++k) {
         const MedialSurfaceId s2(static_cast<int>(k));
         if (s2 == s || std::find(on_edge.begin(), on_edge.end(), s2) != on_edge.end()) continue;
-        const SurfacePoint q = closest_point(mesh(s2), p.x);
+        const SurfacePoint q = nearest_to(s2, p.x);
         if (q.triangle >= 0 && (q.x - p.x).norm() < 0.5 * best_d) {
           best_e = MedialEdgeId(), best_d = 1e300, best_x = p.x, best_tangent = Vec3::Zero();
         }
@@ -1188,7 +1196,7 @@ class Tracer {
       for (size_t k = 0; k < mo_.surfaces.size(); ++k) {
         const MedialSurfaceId s2(static_cast<int>(k));
         if (s2 == s || !has_field(s2)) continue;
-        const SurfacePoint q = closest_point(mesh(s2), p.x);
+        const SurfacePoint q = nearest_to(s2, p.x);
         if (q.triangle < 0 || (q.x - p.x).norm() > seam_distance) continue;
         // Near the boundary, where the sheets meeting there all come close, only the one the
         // surface goes on smoothly into.
@@ -1235,7 +1243,7 @@ class Tracer {
     for (MedialSurfaceId s2 : next) {
       if (s2 == s || (once_more && taken.count(s2))) continue;
       const SurfaceMesh& m2 = mesh(s2);
-      const SurfacePoint p2 = closest_point(m2, best_x);
+      const SurfacePoint p2 = nearest_to(s2, best_x);
       const std::vector<int> shared = shared_generators(s2, assoc, best_x, p2.triangle >= 0 ? p2.x : best_x, r);
       if (shared.empty()) continue;
       if (!has_field(s2)) {
