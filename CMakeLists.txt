@@ -20,7 +20,8 @@ find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-# One library per pipeline stage; see DESIGN.md. OpenCASCADE only in geometry, CGAL only in medial.
+# One library per pipeline stage (docs/architecture.md). OpenCASCADE only in geometry, decompose
+# and hexmesh; CGAL only in medial (voronoi.cpp, triangulate_2d.cpp); Gmsh only in hexmesh.
 add_subdirectory(src/core)
 add_subdirectory(src/geometry)
 add_subdirectory(src/medial)

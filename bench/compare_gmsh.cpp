@@ -104,12 +104,12 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const auto& input : inputs) {
     const auto t0 = std::chrono::steady_clock::now();
-    app::RunOptions opt;
-    opt.network.fields.medial.check_stride = 1000000;  // the radius check is not part of meshing
+    app::Options opt;
+    opt.check_stride = 1000000;  // the radius check is not part of meshing
     // Finer than the default (diagonal / 25): at the coarsest, Gmsh cannot come down to our count.
     const auto solid = geometry::load_solid(input);
     opt.mesh.size = geometry::build_boundary_model(solid).diagonal / 50;
-    const app::PipelineRun run = app::run_pipeline(input, opt, {});
+    const app::Run run = app::run_pipeline(input, opt, {});
     const double ours_s = seconds_since(t0);
     const std::string name = input.rfind("builtin:", 0) == 0 ? input.substr(8) : std::filesystem::path(input).stem().string();
     if (!run.mesh) {
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     Figures ours = measure(run.mesh->mesh);
     ours.seconds = ours_s;
     const auto brep = std::filesystem::temp_directory_path() / "medialhex-compare.brep";
-    geometry::write_brep(run.network.fields.medial.solid, brep);
+    geometry::write_brep(run.solid, brep);
     // Gmsh's count does not follow h³ on thin parts: rescale a few times, keep the closest.
     double h = run.mesh->size * 2;
     Figures g;

@@ -1,5 +1,5 @@
 // Stage 2: the medial object of a solid from a labelled Voronoi diagram of boundary samples,
-// refined against the exact CAD geometry (DESIGN.md §4.2; Sheehy et al. 1996 lineage).
+// refined against the exact CAD geometry (docs/method.md, stage 2; Sheehy et al. 1996 lineage).
 #pragma once
 #include "core/context.h"
 #include "geometry/boundary_model.h"

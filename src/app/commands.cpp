@@ -1,0 +1,86 @@
+#include "app/pipeline.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "io/fields_io.h"
+#include "io/hex_io.h"
+#include "io/medial_io.h"
+#include "io/network_io.h"
+#include "io/output_dir.h"
+
+namespace mhx::app {
+
+namespace {
+
+/// Writes the files (`write(dir)`) and report.json into `outdir`, whole or not at all.
+template <class Write>
+void write_output(const std::string& outdir, const nlohmann::json& report, const Context& ctx, Write write) {
+  try {
+    io::OutputDir out(outdir);
+    ctx.report("write", 0);
+    write(out.file(""));
+    std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    throw StageError("output", e.what());
+  }
+}
+
+}  // namespace
+
+nlohmann::json medial_command(const std::string& input, const std::string& outdir, const Options& options,
+                              const Context& ctx) {
+  const Run run = run_medial(input, options, ctx);
+  write_output(outdir, run.report, ctx,
+               [&](const std::filesystem::path& dir) { io::write_medial_files(dir, run.boundary, run.medial); });
+  return run.report;
+}
+
+nlohmann::json fields_command(const std::string& input, const std::string& outdir, const Options& options,
+                              const Context& ctx) {
+  const Run run = run_fields(input, options, ctx);
+  write_output(outdir, run.report, ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.boundary, run.medial);
+    io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities);
+  });
+  return run.report;
+}
+
+nlohmann::json network_command(const std::string& input, const std::string& outdir, const Options& options,
+                               const Context& ctx) {
+  const Run run = run_network(input, options, ctx);
+    write_output(outdir, run.report, ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.boundary, run.medial);
+    io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities);
+    io::write_network_files(dir, run.singularities, run.network, run.partition);
+    run.partition_faces.write_brep(dir / "partition_surfaces.brep");
+  });
+  return run.report;
+}
+
+nlohmann::json run_command(const std::string& input, const std::string& outdir, const Options& options,
+                           const Context& ctx) {
+  const Run run = run_pipeline(input, options, ctx);
+    write_output(outdir, run.report, ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.boundary, run.medial);
+    if (run.medial_route) {
+      io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities);
+      io::write_network_files(dir, run.singularities, run.network, run.partition);
+      run.partition_faces.write_brep(dir / "partition_surfaces.brep");
+    }
+    if (!run.blocks.blocks.empty()) io::write_block_files(dir, run.blocks);
+    if (run.mesh) {
+      io::write_vtu(dir / "mesh.vtu", io::hex_mesh_grid(run.mesh->mesh));
+      std::ofstream(dir / "mesh.msh", std::ios::binary) << run.mesh->msh;
+    }
+  });
+  if (!run.failure.empty()) {
+    const auto colon = run.failure.find(':');
+    throw StageError(run.failure.substr(0, colon), run.failure.substr(colon + 2));
+  }
+  return run.report;
+}
+
+}  // namespace mhx::app
