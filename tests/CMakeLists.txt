@@ -1,8 +1,62 @@
-include(GoogleTest)
-add_subdirectory(frames)
-add_subdirectory(geometry)
-add_subdirectory(medial)
-add_subdirectory(fields)
-add_subdirectory(network)
-add_subdirectory(hexmesh)
-add_subdirectory(app)
+# Tests mirror src/: tests/<module>/ holds each module's tests. Three CTest labels:
+#   unit   one binary per module, linking only that module (test_<module>);
+#   model  the built-in models through the pipeline (test_models, with the every-model
+#          invariants instantiated on the built-in models, and test_cli);
+#   hexme  the HexMe STEP models through the pipeline (test_hexme, the same invariants on them).
+# Each binary runs as few processes as CTest needs to use both cores, so that every model's
+# pipeline result is computed once per process (tests/support/pipeline_cache.h).
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+set(MODELS_DIR "${PROJECT_SOURCE_DIR}/models")
+
+# One CTest test running `target` (with gtest arguments ARGN), labelled `label`; COST orders
+# the longest first so that two cores finish together.
+function(mhx_test name target label cost)
+  add_test(NAME ${name} COMMAND ${target} --gtest_brief=1 ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 1800 COST ${cost})
+endfunction()
+
+function(mhx_unit_test module)
+  add_executable(test_${module} ${ARGN})
+  target_link_libraries(test_${module} PRIVATE mhx_${module} GTest::gtest_main)
+  target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(test_${module} PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}")
+  mhx_test(unit.${module} test_${module} unit 1)
+endfunction()
+
+mhx_unit_test(frames frames/sh_frame_test.cpp)
+mhx_unit_test(geometry geometry/geometry_test.cpp)
+mhx_unit_test(medial medial/point_grid_test.cpp)
+mhx_unit_test(crossfield crossfield/cross_field_test.cpp)
+mhx_unit_test(network network/frame_turning_test.cpp)
+mhx_unit_test(partition partition/crossings_test.cpp)
+mhx_unit_test(hexmesh hexmesh/quality_test.cpp hexmesh/sweep_test.cpp)
+
+file(GLOB INVARIANT_TESTS CONFIGURE_DEPENDS */*_invariants_test.cpp)
+file(GLOB BUILTIN_TESTS CONFIGURE_DEPENDS */*_builtin_test.cpp)
+file(GLOB HEXME_TESTS CONFIGURE_DEPENDS */*_hexme_test.cpp)
+set(SUPPORT support/model_set.cpp support/pipeline_cache.cpp)
+
+function(mhx_pipeline_test target)
+  add_executable(${target} ${SUPPORT} ${INVARIANT_TESTS} ${ARGN})
+  target_link_libraries(${target} PRIVATE mhx_app ${GMSH_LIBRARY} GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/network)
+  target_include_directories(${target} SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+  target_compile_definitions(${target} PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}")
+endfunction()
+
+mhx_pipeline_test(test_models ${BUILTIN_TESTS} network/network_motion_test.cpp partition/partition_seeds_test.cpp)
+mhx_test(model.pipeline test_models model 100 --gtest_filter=-*NetworkRobustness.*:*PartitionSeeds.*)
+mhx_test(model.motion test_models model 50 --gtest_filter=*NetworkRobustness.*)
+mhx_test(model.seeds test_models model 50 --gtest_filter=*PartitionSeeds.*)
+
+mhx_pipeline_test(test_hexme ${HEXME_TESTS})
+target_compile_definitions(test_hexme PRIVATE MEDIALHEX_HEXME_SET)
+mhx_test(hexme.pipeline test_hexme hexme 100)
+
+add_executable(test_cli app/cli_test.cpp)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}" MEDIALHEX_BINARY="$<TARGET_FILE:medialhex>")
+target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+add_dependencies(test_cli medialhex)
+mhx_test(model.cli test_cli model 20)

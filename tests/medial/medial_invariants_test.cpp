@@ -1,37 +1,30 @@
-// Stage 2: the medial object. Analytic topology (box, prisms, plates) and invariants on every
-// built-in and HexMe model: radius = exact distance to the boundary, touching vectors of
-// length radius ending on the entity they name, planar bisectors planar, determinism.
+// Stage 2 invariants on every model of the binary's set: radius = exact distance to the boundary,
+// touching vectors of length radius ending on the entity they name, planar bisectors planar,
+// re-meshed sheet borders that meet something, fans that cover their vertex once, and no sheet
+// between a generator and one in its closure.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <functional>
 #include <map>
-#include <numeric>
-#include <random>
 #include <set>
 
 #include "core/error.h"
 #include "geometry/geometry.h"
-#include "medial/point_grid.h"
 #include "medial/validate.h"
+#include "pipeline_cache.h"
 #include "test_support.h"
+#include "medial_checks.h"
 
 using namespace mhx;
 using namespace mhx::medial;
 using mhx::test::medial_run;
+using mhx::test::faces_of;
 
 namespace {
 
-/// The boundary faces a medial edge or vertex touches (via its generators).
-std::set<int> faces_of(const MedialObject& mo, const std::vector<int>& generators) {
-  std::set<int> faces;
-  for (int g : generators)
-    if (mo.generators[g].kind == EntityKind::Face) faces.insert(mo.generators[g].members[0]);
-  return faces;
-}
 
 bool is_planar_model(const geometry::BoundaryModel& b) {
   for (const auto& f : b.faces)
@@ -117,216 +110,6 @@ void check_invariants(const std::string& input) {
   }
 }
 
-}  // namespace
-
-TEST(MedialTopology, BoxHas13Surfaces12Edges4Vertices) {
-  const auto& mo = medial_run("builtin:box:lx=6,ly=4,lz=2").medial;
-  EXPECT_EQ(mo.surfaces.size(), 13u);
-  EXPECT_EQ(mo.edges.size(), 12u);
-  ASSERT_EQ(mo.vertices.size(), 4u);
-  for (const auto& v : mo.vertices) {
-    EXPECT_EQ(faces_of(mo, v.generators).size(), 4u);
-    EXPECT_NEAR(mo.points[v.point].radius, 1.0, 1e-9);
-    // At (±2, ±1, 0): touching top, bottom and the two nearest sides.
-    const auto& p = mo.points[v.point].position;
-    EXPECT_NEAR(std::abs(p.x()), 2.0, 1e-9);
-    EXPECT_NEAR(std::abs(p.y()), 1.0, 1e-9);
-    EXPECT_NEAR(p.z(), 0.0, 1e-9);
-  }
-  for (const auto& e : mo.edges) EXPECT_EQ(e.generators.size(), 3u);
-}
-
-TEST(MedialTopology, LongTriangularPrismHasAnAxialEdgeTouchingThreeSides) {
-  const auto& run = medial_run("builtin:long_prism:n=3,radius=1,length=6");
-  const auto& mo = run.medial;
-  EXPECT_EQ(mo.surfaces.size(), 9u);
-  EXPECT_EQ(mo.edges.size(), 7u);
-  EXPECT_EQ(mo.vertices.size(), 2u);
-  int axial = 0;
-  for (const auto& e : mo.edges) {
-    bool on_axis = true;
-    for (int p : e.polyline) {
-      const auto& x = mo.points[p].position;
-      on_axis = on_axis && std::hypot(x.x(), x.y()) < 1e-6;
-    }
-    if (!on_axis) continue;
-    ++axial;
-    const auto faces = faces_of(mo, e.generators);
-    EXPECT_EQ(faces.size(), 3u);
-    for (int f : faces) EXPECT_LT(std::abs(run.boundary.faces[f].plane_normal.z()), 1e-9) << "a side face";
-    // Inradius of a triangle with circumradius 1 is 1/2.
-    for (int p : e.polyline) EXPECT_NEAR(mo.points[p].radius, 0.5, 1e-9);
-    EXPECT_GT(e.length, 6 - 2 * 0.5 - 1e-6);
-  }
-  EXPECT_EQ(axial, 1);
-}
-
-TEST(MedialTopology, ThinPlateHasOneMidSurfaceBetweenItsLargeFaces) {
-  const auto& run = medial_run("builtin:box:lx=10,ly=8,lz=0.5");
-  const auto& mo = run.medial;
-  int mid = 0;
-  for (const auto& s : mo.surfaces) {
-    const auto& fa = run.boundary.faces[mo.generators[s.generators[0]].members[0]];
-    const auto& fb = run.boundary.faces[mo.generators[s.generators[1]].members[0]];
-    if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
-      ++mid;
-      for (int p : s.points) EXPECT_NEAR(mo.points[p].position.z(), 0.0, 1e-9);
-      // The mid-surface spans the plate but for a band of width = half thickness at the rim.
-      EXPECT_NEAR(s.area, (10 - 0.5) * (8 - 0.5), 0.1 * 9.5 * 7.5);
-    }
-  }
-  EXPECT_EQ(mid, 1);
-  EXPECT_EQ(mo.surfaces.size(), 13u);
-}
-
-TEST(MedialTopology, DiscAndPlateWithHoles) {
-  const auto& disc = medial_run("builtin:disc").medial;
-  EXPECT_EQ(disc.surfaces.size(), 3u);
-  EXPECT_EQ(disc.edges.size(), 1u);
-  EXPECT_EQ(disc.vertices.size(), 0u);
-  const auto& holes = medial_run("builtin:plate_holes").medial;
-  EXPECT_EQ(holes.surfaces.size(), 7u);  // mid-surface, 2 at the rim, 2 per hole
-  EXPECT_EQ(holes.edges.size(), 3u);     // the rim circle and one circle per hole
-}
-
-TEST(MedialTopology, PentagonalPrismAxisIsOneEdgeTouchingFiveFaces) {
-  const auto& mo = medial_run("builtin:long_prism:n=5").medial;
-  int five = 0;
-  for (const auto& e : mo.edges) five += faces_of(mo, e.generators).size() == 5;
-  EXPECT_EQ(five, 1);
-  EXPECT_EQ(mo.vertices.size(), 2u);
-  for (const auto& v : mo.vertices) EXPECT_EQ(faces_of(mo, v.generators).size(), 6u);
-}
-
-/// Smallest angle of a triangle, degrees.
-double min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto ang = [](const Vec3& p, const Vec3& q, const Vec3& r) {
-    return std::acos(std::clamp((q - p).normalized().dot((r - p).normalized()), -1.0, 1.0)) * 180 / M_PI;
-  };
-  return std::min({ang(a, b, c), ang(b, c, a), ang(c, a, b)});
-}
-
-TEST(MedialMesh, RemeshedSheetsAreCleanOrientedManifolds) {
-  for (const std::string spec : {"builtin:box", "builtin:block_hole", "builtin:l_bracket", "builtin:plate_holes"}) {
-    SCOPED_TRACE(spec);
-    const auto& mo = medial_run(spec).medial;
-    int remeshed = 0, slivers = 0, total = 0;
-    for (const auto& s : mo.surfaces) {
-      if (!s.remeshed) continue;
-      ++remeshed;
-      std::map<std::pair<int, int>, int> directed;
-      for (const auto& t : s.triangles) {
-        const Vec3 &a = mo.points[s.points[t[0]]].position, &b = mo.points[s.points[t[1]]].position,
-                   &c = mo.points[s.points[t[2]]].position;
-        EXPECT_GT((b - a).cross(c - a).norm(), 0);
-        ++total;
-        slivers += min_angle_deg(a, b, c) < 10;
-        for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-      }
-      // Manifold and consistently oriented: no directed edge twice; an interior edge appears
-      // once in each direction.
-      for (const auto& [e, n] : directed) EXPECT_EQ(n, 1);
-    }
-    EXPECT_GT(remeshed, 0);
-    std::cout << spec << ": " << remeshed << " re-meshed sheets, " << slivers << " of " << total
-              << " triangles under 10 degrees\n";
-    EXPECT_LT(slivers, 0.03 * total);
-  }
-}
-
-TEST(MedialMesh, BoxSheetsAreExactRegions) {
-  const auto& run = medial_run("builtin:box:lx=6,ly=4,lz=2");
-  const auto& mo = run.medial;
-  int with_zero_radius = 0;
-  for (const auto& s : mo.surfaces) {
-    ASSERT_TRUE(s.remeshed);
-    const auto& fa = run.boundary.faces[mo.generators[s.generators[0]].members[0]];
-    const auto& fb = run.boundary.faces[mo.generators[s.generators[1]].members[0]];
-    if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
-      EXPECT_NEAR(s.area, 4.0 * 2.0, 1e-9);  // |x| <= 2, |y| <= 1 at z = 0
-      continue;
-    }
-    // Every other sheet ends on the convex edge between its two faces, with radius 0.
-    bool zero = false;
-    for (int p : s.points) zero = zero || mo.points[p].radius == 0;
-    with_zero_radius += zero;
-  }
-  EXPECT_EQ(with_zero_radius, 12);
-}
-
-TEST(MedialTopology, LBracketHas23Sheets) {
-  // Cross-section: 9 medial-axis branches (corner bisector, 2 parabolic arcs around the
-  // concave edge, 2 leg mid-lines, 4 end branches), extruded; plus, at each of the two end
-  // caps, one sheet with each of the 6 long faces and one with the concave edge.
-  const auto& run = medial_run("builtin:l_bracket");
-  const auto& mo = run.medial;
-  EXPECT_EQ(mo.surfaces.size(), 23u);
-  int with_edge = 0;
-  for (const auto& s : mo.surfaces)
-    for (int g : s.generators) with_edge += mo.generators[g].kind == EntityKind::Edge;
-  EXPECT_EQ(with_edge, 4);  // 2 parabolic sheets and 2 cap sheets touch the concave edge
-}
-
-TEST(MedialTopology, PlateWithBossHas30Sheets) {
-  // Plate: mid-sheet, 8 edge sheets and 4 corner sheets; boss: mid-sheet (boss top to plate
-  // bottom), 4 top-edge and 4 corner sheets; per concave edge a sheet to the plate bottom,
-  // and a sheet between each pair of concave edges meeting at a boss corner.
-  const auto& mo = medial_run("builtin:plate_boss").medial;
-  EXPECT_EQ(mo.surfaces.size(), 30u);
-  int edge_face = 0, edge_edge = 0;
-  for (const auto& s : mo.surfaces) {
-    const int n = (mo.generators[s.generators[0]].kind == EntityKind::Edge) +
-                  (mo.generators[s.generators[1]].kind == EntityKind::Edge);
-    edge_face += n == 1;
-    edge_edge += n == 2;
-  }
-  EXPECT_EQ(edge_face, 4);
-  EXPECT_EQ(edge_edge, 4);
-}
-
-TEST(MedialTopology, CubeCentreIsOneVertexTouchingSixFaces) {
-  const auto& mo = medial_run(test::model_path("hexme/s01o_cube.step")).medial;
-  ASSERT_EQ(mo.vertices.size(), 1u);
-  EXPECT_EQ(faces_of(mo, mo.vertices[0].generators).size(), 6u);
-  EXPECT_EQ(mo.surfaces.size(), 12u);
-  EXPECT_EQ(mo.edges.size(), 8u);
-}
-
-class BuiltinInvariants : public ::testing::TestWithParam<std::string> {};
-TEST_P(BuiltinInvariants, RadiusTouchingVectorsPlanarity) { check_invariants(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(Medial, BuiltinInvariants, ::testing::ValuesIn(test::builtin_specs()));
-
-class HexMeInvariants : public ::testing::TestWithParam<std::string> {};
-TEST_P(HexMeInvariants, RadiusTouchingVectorsPlanarity) { check_invariants(test::model_path("hexme/" + GetParam())); }
-INSTANTIATE_TEST_SUITE_P(Medial, HexMeInvariants, ::testing::ValuesIn(test::hexme_generic()));
-
-class HexMeDegenerate : public ::testing::TestWithParam<std::string> {};
-TEST_P(HexMeDegenerate, IsReportedAsDegenerate) {
-  try {
-    app::run_medial(test::model_path("hexme/" + GetParam()), {}, {});
-    FAIL() << "no error";
-  } catch (const StageError& e) {
-    EXPECT_EQ(e.stage, "medial");
-    EXPECT_NE(std::string(e.what()).find("degenerate"), std::string::npos) << e.what();
-  }
-}
-INSTANTIATE_TEST_SUITE_P(Medial, HexMeDegenerate, ::testing::ValuesIn(test::hexme_degenerate()));
-
-TEST(Medial, IsDeterministic) {
-  for (const std::string spec : {"builtin:l_bracket", "builtin:half_disc"}) {
-    const auto a = app::run_medial(spec, {}, {});
-    const auto b = app::run_medial(spec, {}, {});
-    ASSERT_EQ(a.medial.points.size(), b.medial.points.size()) << spec;
-    for (size_t i = 0; i < a.medial.points.size(); ++i)
-      ASSERT_EQ(a.medial.points[i].position, b.medial.points[i].position) << spec;
-    ASSERT_EQ(a.medial.surfaces.size(), b.medial.surfaces.size());
-    for (size_t s = 0; s < a.medial.surfaces.size(); ++s)
-      EXPECT_EQ(a.medial.surfaces[s].triangles, b.medial.surfaces[s].triangles);
-  }
-}
-
-namespace {
-
 /// The largest distance, in sample spacings, from a border vertex of a re-meshed sheet to
 /// whatever should be there: the solid's boundary (radius 0), a medial edge, or another sheet
 /// (a seam the stage kept no edge for); distances to segments (edge pieces and other sheets'
@@ -393,8 +176,6 @@ double worst_border_gap(const MedialObject& mo, int* surface) {
   return worst;
 }
 
-}  // namespace
-
 // Re-meshed sheets have no holes and no ragged borders: every border vertex is on the
 // boundary, on a medial edge or next to another sheet, within 1.5 spacings (a sheet's own
 // points and a seam's are up to about one spacing apart). Growth that lost a cylinder left
@@ -407,14 +188,6 @@ void expect_sheet_borders_meet(const std::string& input, double allowed) {
   const double gap = worst_border_gap(run.medial, &surface);
   std::cout << input << ": worst border gap " << gap << " spacings (surface " << surface << ")\n";
   EXPECT_LE(gap, allowed) << "surface " << surface;
-}
-TEST_P(HexMeInvariants, RemeshedSheetBordersMeetSomething) {
-  expect_sheet_borders_meet(test::model_path("hexme/" + GetParam()), 1.5);
-}
-TEST_P(BuiltinInvariants, RemeshedSheetBordersMeetSomething) {
-  // The rectangular bosses' corner sheets end next to the Voronoi fans of their concave edges.
-  const bool boss = GetParam() == "builtin:plate_boss" || GetParam() == "builtin:disc_boss";
-  expect_sheet_borders_meet(GetParam(), boss ? 2.5 : 1.5);
 }
 
 // Between a generator and one in its closure (a concave edge and the corner at its end, a
@@ -461,19 +234,7 @@ void expect_no_sheet_within_a_closure(const std::string& input) {
   }
   std::cout << input << ": " << within << " sheets between a generator and one in its closure\n";
 }
-TEST_P(HexMeInvariants, NoSheetBetweenAGeneratorAndOneInItsClosure) {
-  expect_no_sheet_within_a_closure(test::model_path("hexme/" + GetParam()));
-}
-TEST_P(BuiltinInvariants, NoSheetBetweenAGeneratorAndOneInItsClosure) { expect_no_sheet_within_a_closure(GetParam()); }
 
-// The fan of triangles around a vertex of a re-meshed sheet covers it once: a fan along the
-// border at most 360°, one all round not much more (a saddle of these sheets adds up to ~1.2°;
-// a triangle covered twice adds its whole angle), each fan of a pinch vertex on its own. Where three footprints met
-// in one triangle and the medial vertex's footprint lay outside it (the hexagonal prism's
-// axis end, where the label switches fall on one line), the pieces' fans around it had
-// overlapped, one triangle turned over: 421–425° at a border vertex, and two sheets failed
-// Poincaré–Hopf by a turn.
-namespace {
 int overlapping_fans(const MedialObject& mo, double* worst) {
   int count = 0;
   for (const auto& s : mo.surfaces) {
@@ -526,33 +287,20 @@ void expect_fans_do_not_overlap(const std::string& input) {
 
 }  // namespace
 
-TEST_P(HexMeInvariants, RemeshedSheetFansCoverTheirVertexOnce) {
-  expect_fans_do_not_overlap(test::model_path("hexme/" + GetParam()));
-}
-TEST_P(BuiltinInvariants, RemeshedSheetFansCoverTheirVertexOnce) { expect_fans_do_not_overlap(GetParam()); }
 
-// The grid that joins sheet strips must report exactly the pairs closer than its cell size,
-// each once: checked against all pairs, on clustered points (many per cell, as on a thin
-// plate's mid-surface) and on points straddling cell borders at negative coordinates.
-TEST(PointGrid, FindsExactlyTheClosePairs) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> unit(-1, 1);
-  std::vector<Vec3> pts;
-  for (int i = 0; i < 600; ++i) pts.emplace_back(unit(rng), unit(rng), 0.05 * unit(rng));
-  for (int i = 0; i < 200; ++i) pts.emplace_back(0.3 + 0.01 * unit(rng), -0.2 + 0.01 * unit(rng), 0.0);
-  for (double r : {0.02, 0.1, 0.35}) {
-    std::set<std::pair<int, int>> found, expected;
-    int calls = 0;
-    medial::detail::PointGrid(pts, r).for_each_close_pair([&](int i, int j) {
-      ++calls;
-      EXPECT_LT(i, j);
-      found.emplace(i, j);
-    });
-    for (size_t i = 0; i < pts.size(); ++i)
-      for (size_t j = i + 1; j < pts.size(); ++j)
-        if ((pts[i] - pts[j]).norm() < r) expected.emplace(static_cast<int>(i), static_cast<int>(j));
-    EXPECT_EQ(found, expected) << "r = " << r;
-    EXPECT_EQ(calls, static_cast<int>(found.size())) << "a pair reported twice, r = " << r;
-    EXPECT_GT(expected.size(), 100u);
-  }
+class MedialOnEveryModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MedialOnEveryModel, RadiusTouchingVectorsPlanarity) { check_invariants(GetParam()); }
+
+TEST_P(MedialOnEveryModel, RemeshedSheetBordersMeetSomething) {
+  // The rectangular bosses' corner sheets end next to the Voronoi fans of their concave edges.
+  const bool boss = GetParam() == "builtin:plate_boss" || GetParam() == "builtin:disc_boss";
+  expect_sheet_borders_meet(GetParam(), boss ? 2.5 : 1.5);
 }
+
+TEST_P(MedialOnEveryModel, NoSheetBetweenAGeneratorAndOneInItsClosure) { expect_no_sheet_within_a_closure(GetParam()); }
+
+TEST_P(MedialOnEveryModel, RemeshedSheetFansCoverTheirVertexOnce) { expect_fans_do_not_overlap(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(Models, MedialOnEveryModel, ::testing::ValuesIn(test::models()),
+                         [](const auto& info) { return test::model_name(info.param); });

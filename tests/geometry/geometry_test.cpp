@@ -133,7 +133,7 @@ TEST(Geometry, BoundaryTriangulationEnclosesTheVolume) {
 TEST(Geometry, EveryHexMeModelLoads) {
   for (const auto& list : {test::hexme_generic(), test::hexme_degenerate()})
     for (const auto& f : list) {
-      const auto m = model_of(test::model_path("hexme/" + f));
+      const auto m = model_of(f);
       EXPECT_GT(m.volume, 0) << f;
       EXPECT_GT(m.faces.size(), 0u) << f;
     }
@@ -200,8 +200,8 @@ TEST(Geometry, ClosedEdgeProjectsOntoItsVertex) {
 TEST(Geometry, PolygonClassifierAgreesWithOpenCascade) {
   std::vector<std::string> inputs = {"builtin:plate_holes", "builtin:block_hole", "builtin:l_bracket",
                                      "builtin:plate_boss"};
-  for (const auto& m : test::hexme_generic()) inputs.push_back(test::model_path("hexme/" + m));
-  for (const auto& m : test::hexme_degenerate()) inputs.push_back(test::model_path("hexme/" + m));
+  for (const auto& m : test::hexme_generic()) inputs.push_back(m);
+  for (const auto& m : test::hexme_degenerate()) inputs.push_back(m);
   for (const auto& input : inputs) {
     SCOPED_TRACE(input);
     const Solid s = load_solid(input);
@@ -246,8 +246,8 @@ TEST(Geometry, PolygonClassifierAgreesWithOpenCascade) {
 TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
   std::vector<std::string> inputs = {"builtin:plate_holes", "builtin:block_hole", "builtin:disc",
                                      "builtin:plate_cyl_boss"};
-  for (const auto& m : test::hexme_generic()) inputs.push_back(test::model_path("hexme/" + m));
-  for (const auto& m : test::hexme_degenerate()) inputs.push_back(test::model_path("hexme/" + m));
+  for (const auto& m : test::hexme_generic()) inputs.push_back(m);
+  for (const auto& m : test::hexme_degenerate()) inputs.push_back(m);
   int curved_faces = 0, edges_checked = 0, near_range = 0;
   for (const auto& input : inputs) {
     SCOPED_TRACE(input);

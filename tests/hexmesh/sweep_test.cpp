@@ -1,5 +1,6 @@
-// The sweep route on 2.5D parts: the caps' cells, one block per cell and level interval inside
-// the solid, and a conformal hex mesh that keeps the solid's volume and boundary.
+// The sweep route on 2.5D parts (hexmesh/sweep_mesher.h): the caps' cells, one block per cell and
+// level interval inside the solid, and a conformal hex mesh that keeps the solid's volume and
+// boundary.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -98,7 +99,7 @@ TEST_P(SweepOnModel, PrismsAndAConformalFaithfulMesh) {
   EXPECT_GE(q.min_scaled_jacobian, 0.3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sweep, SweepOnModel,
+INSTANTIATE_TEST_SUITE_P(Models, SweepOnModel,
                          ::testing::Values(test::model_path("hexme/s01o_cube.step"),
                                            test::model_path("hexme/s07o_notch.step"),
                                            test::model_path("hexme/s09o_bridge.step"),
@@ -106,11 +107,4 @@ INSTANTIATE_TEST_SUITE_P(Sweep, SweepOnModel,
                                            test::model_path("hexme/s15o_cylinder.step"), "builtin:block_hole",
                                            "builtin:plate_holes", "builtin:l_bracket", "builtin:plate_boss",
                                            "builtin:disc", "builtin:long_prism:n=5", "builtin:flip_prism"),
-                         [](const auto& info) {
-                           std::string n = info.param.rfind("builtin:", 0) == 0
-                                               ? info.param.substr(8)
-                                               : std::filesystem::path(info.param).stem().string();
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return test::model_name(info.param); });

@@ -1,5 +1,0 @@
-add_executable(test_fields test_fields.cpp)
-target_link_libraries(test_fields PRIVATE mhx_app GTest::gtest_main)
-target_include_directories(test_fields PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(test_fields PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-gtest_discover_tests(test_fields DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

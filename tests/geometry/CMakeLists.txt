@@ -1,5 +1,0 @@
-add_executable(test_geometry test_geometry.cpp)
-target_link_libraries(test_geometry PRIVATE mhx_app GTest::gtest_main)
-target_include_directories(test_geometry PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(test_geometry PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-gtest_discover_tests(test_geometry DISCOVERY_TIMEOUT 60)

@@ -1,8 +1,0 @@
-find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
-find_library(GMSH_LIBRARY gmsh REQUIRED)
-add_executable(test_hexmesh test_quality.cpp test_hexmesh.cpp test_sweep.cpp)
-target_link_libraries(test_hexmesh PRIVATE mhx_app ${GMSH_LIBRARY} GTest::gtest_main)
-target_include_directories(test_hexmesh PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_include_directories(test_hexmesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
-target_compile_definitions(test_hexmesh PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-gtest_discover_tests(test_hexmesh DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

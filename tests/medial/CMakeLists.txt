@@ -1,5 +1,0 @@
-add_executable(test_medial test_medial.cpp)
-target_link_libraries(test_medial PRIVATE mhx_app GTest::gtest_main)
-target_include_directories(test_medial PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(test_medial PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-gtest_discover_tests(test_medial DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

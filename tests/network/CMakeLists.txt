@@ -1,5 +1,0 @@
-add_executable(test_network test_network.cpp)
-target_link_libraries(test_network PRIVATE mhx_app GTest::gtest_main)
-target_include_directories(test_network PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(test_network PRIVATE MEDIALHEX_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-gtest_discover_tests(test_network DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -1,0 +1,115 @@
+// Partition surfaces on the HexMe models with curved faces: closed without crossings, and one foot
+// where a face and its edge nearly agree.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "network_support.h"
+
+using namespace mhx;
+using network::LineEnd;
+using test::Cached;
+using test::coincident_strips;
+using test::expect_streamlines_by_valence;
+using test::leaves;
+using test::singular_point;
+
+// The generic HexMe models outside network_inputs() (a few of their boundary-line points are
+// off, above) close too: their partition surfaces end on the boundary or on each other, and meet
+// only along shared lines. This was a ratchet while they were worked on: in session 11 s10o
+// had 2.09 diagonals of open border and 8 crossing pairs, s14o 1.61 and 4, i10o 1.63 and 10.
+// i10o closed once its entering lines were met by streamlines and carried on across seams, its
+// carried lines' transitions closed, closed pieces went on across seams onto the generator
+// closing them, pieces crossed the seams where one smooth sheet changes generator without a
+// medial edge, and pieces setting off along a seam kept to the generators shared across it.
+// s14o closed once a piece reaching a seam stopped joining one of another partition surface
+// that entered the next sheet across another medial edge, and a piece running along an earlier
+// one all the way added no strips where that one has them. s10o closed once its medial object
+// had no sheets between a generator and one in its closure, the continuations at a seam point
+// went to their piece's moved foot, pieces running into a concave edge's end stopped there, and
+// a piece along a seam had the points where others crossed it (0 and 3); its last crossings
+// went once traces reaching a tangent seam went on there rather than from a medial edge 0.9
+// away, and a singular point 0.08 from such a seam was dropped as a border point.
+TEST(PartitionOpenBorder, CurvedHexMeModelsCloseWithoutCrossings) {
+  for (const std::string model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
+    const auto& run = test::network_case(test::model_path("hexme/" + model)).run;
+    const auto& p = run.partition;
+    EXPECT_EQ(p.open.length, 0) << model << ": surface " << p.open.worst_surface << " ends " << p.open.worst
+                                << " inside at " << p.open.worst_at.transpose();
+    EXPECT_TRUE(p.crossings.empty()) << model << ": " << p.crossings.size() << " crossing pairs";
+    // Two pieces tracing one medial line towards each other (i10o's rib top) give it one strip
+    // per generator, not two in one place (which had also hidden open border: each covered
+    // the other's end segments). s10o had two until its traces stopped turning along the
+    // sides of the wedge's quarter: a line going round the cylinder's axis came back along
+    // its own first piece on the next sheet.
+    for (const auto& pair : coincident_strips(p, 1e-4 * run.boundary.diagonal))
+      ADD_FAILURE() << model << ": two strips in one place: " << pair;
+  }
+}
+
+// At a seam a piece and its continuation may run to a face and to a concave edge bounding it,
+// whose feet from the seam point nearly agree (the medial edge's sample lies a little off the
+// true seam). The face's foot then moves onto the edge's, so that the two strips' end segments
+// there are one and leave no wedge open: on s10o and i10o no such pair of feet stays apart.
+TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
+  for (const char* model : {"s10o_cyl_cutsphere.step", "i10o_simp.step"}) {
+    const auto& c = test::network_case(test::model_path(std::string("hexme/") + model));
+    const auto& net = c.run.network;
+    const auto& mo = c.run.medial;
+    const auto& b = c.run.boundary;
+    // Per piece: its boundary lines' first and last feet, by generator (its own generators:
+    // closing strips, decided later, are not matched at seams).
+    std::map<std::pair<int, int>, std::pair<Eigen::Vector3d, Eigen::Vector3d>> ends;
+    for (const auto& bl : c.run.partition.boundary_lines) {
+      if (bl.streamline < 0 || bl.points.empty()) continue;
+      const auto& sl = net.streamlines[bl.streamline];
+      if (bl.index.front() == 0 && bl.index.back() + 1 == static_cast<int>(sl.polyline.size()) &&
+          std::count(sl.associated.begin(), sl.associated.end(), bl.generator))
+        ends[{bl.streamline, bl.generator}] = {bl.points.front(), bl.points.back()};
+    }
+    // Per (piece, generator) at a seam: the continuations' first feet on generators only they
+    // run to, within a quarter radius and lying on the piece's generator too. The piece's
+    // foot must be one of them (with several continuations it can only go to one).
+    int merged = 0, apart = 0, wedges = 0;
+    const double same = 1e-6 * b.diagonal;
+    for (const auto& [key, fp] : ends) {
+      const auto& sl = net.streamlines[key.first];
+      if (sl.end != LineEnd::MedialEdge) continue;
+      std::vector<Eigen::Vector3d> near;
+      for (int ch : sl.children)
+        for (const auto& [key2, fc] : ends) {
+          if (key2.first != ch) continue;
+          const auto& assoc = net.streamlines[ch].associated;
+          if (std::count(assoc.begin(), assoc.end(), key.second) ||
+              std::count(sl.associated.begin(), sl.associated.end(), key2.second))
+            continue;
+          if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
+          const auto back = network::closest_on_generator(mo.generators[key.second], b, *c.exact, fc.first);
+          if (back && (*back - fc.first).norm() <= same) near.push_back(fc.first);
+        }
+      // And every continuation's foot near it that could lie there (the piece's foot is on
+      // the closure of its generator) does: with several continuations, each goes to the
+      // one foot (s10o: the corner at the end of the wedge's axis edge, where a foot on the
+      // face along that edge had stayed 0.28 up it, leaving a wedge 2.5 long open).
+      for (int ch : sl.children)
+        for (const auto& [key2, fc] : ends) {
+          if (key2.first != ch || std::count(sl.associated.begin(), sl.associated.end(), key2.second)) continue;
+          if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
+          const auto there = network::closest_on_generator(mo.generators[key2.second], b, *c.exact, fp.second);
+          if (there && (*there - fp.second).norm() <= same) wedges += (fc.first - fp.second).norm() > same;
+        }
+      if (near.empty()) continue;
+      const bool one = std::any_of(near.begin(), near.end(), [&](const auto& f) { return (f - fp.second).norm() <= same; });
+      merged += one;
+      apart += !one;
+    }
+    EXPECT_GT(merged, 0) << model;
+    EXPECT_EQ(apart, 0) << model;
+    EXPECT_EQ(wedges, 0) << model;
+  }
+}
