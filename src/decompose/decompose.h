@@ -68,9 +68,9 @@ class BlockShapes {
 struct DecomposeParams {
   /// Fuzzy values of the splitter relative to the diagonal, tried in this order until the
   /// result is accepted (below). The partition faces follow their strips to about 1e-3 of the
-  /// diagonal, so the tries are that loose. Tighter ones (1e-5, 0) were tried last until
-  /// 2026-12-15: no model was ever accepted at them, and where partition surfaces do not
-  /// close cells they cost up to 48 s each before the sweep route could take over.
+  /// diagonal, so the tries are that loose. Tighter ones (1e-5, 0) gave no accepted split on
+  /// any model, and where partition surfaces do not close cells they cost up to 48 s each
+  /// (docs/decisions.md).
   std::vector<double> fuzzy = {1e-4, 1e-3};
   /// A split is accepted when its regions are valid, no cut face is left inside one, and their
   /// volumes (of their triangulations, at 2e-3 of the diagonal) add up to the solid's within

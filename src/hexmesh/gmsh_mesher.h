@@ -26,7 +26,7 @@ struct HexMeshParams {
   double msh_version = 4.1;
   /// Element edges along a curved boundary turn by at most this, degrees: a hex's faces are
   /// chords of the curve, cutting off θ²/6 of a cylinder's volume (θ in radians), so 7.5°
-  /// keeps that to 0.29 % (10° would be 0.51 %, over the 0.5 % bar).
+  /// keeps that to 0.29 % (10° would be 0.51 %, over the 0.5 % a mesh may lose).
   double max_turn_deg = 7.5;
 };
 

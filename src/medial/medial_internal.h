@@ -1,5 +1,5 @@
 // Internal to the medial stage: boundary samples, generators with bounding boxes, and the exact
-// refinement of candidate ball centres. No CGAL here; voronoi.cpp is the only CGAL unit.
+// refinement of candidate ball centres. No CGAL here; voronoi.cpp and triangulate_2d.cpp are the only CGAL units.
 #pragma once
 #include <Eigen/Core>
 #include <array>

@@ -1,5 +1,6 @@
-// The only CGAL translation unit: 3D Delaunay of the labelled boundary samples; candidate
-// Voronoi vertices (cell circumcentres inside the solid) are refined onto the exact medial object.
+// One of the two CGAL translation units (with triangulate_2d.cpp): 3D Delaunay of the labelled
+// boundary samples; candidate Voronoi vertices (cell circumcentres inside the solid) are refined
+// onto the exact medial object.
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
