@@ -181,7 +181,7 @@ void add_network(Run& run, const Options& options, const Context& ctx) {
   int roots = 0;
   for (const auto& s : net.streamlines) {
     ends[network::to_string(s.end)] = ends.value(network::to_string(s.end), 0) + 1;
-    roots += s.parent < 0;
+    roots += !s.parent.valid();
   }
   size_t sheet_partitions = 0;
   for (const auto& sheets : net.sheet_partitions) sheet_partitions += sheets.size();
@@ -199,7 +199,7 @@ void add_network(Run& run, const Options& options, const Context& ctx) {
                   {"closed", net.closed.size()},
                   {"sheet_partitions", sheet_partitions},
                   {"edge_pieces", std::count_if(net.streamlines.begin(), net.streamlines.end(),
-                                                [](const auto& p) { return p.edge >= 0; })},
+                                                [](const auto& p) { return p.edge.valid(); })},
                   {"ends", ends}};
 
   Stopwatch t_part;

@@ -3,6 +3,7 @@
 #include <compare>
 #include <cstdint>
 #include <functional>
+#include <ostream>
 
 namespace mhx {
 
@@ -24,6 +25,15 @@ using MedialSurfaceId = Id<struct MSurfTag>;    ///< a medial surface (sheet)
 using MedialEdgeId = Id<struct MEdgeTag>;       ///< a medial edge (seam)
 using MedialVertexId = Id<struct MVertTag>;     ///< a medial vertex (junction)
 using BlockId = Id<struct BlockTag>;            ///< a region of the block decomposition
+using SingularityId = Id<struct SingTag>;       ///< a singularity line (network::Singularities::lines)
+using PieceId = Id<struct PieceTag>;            ///< a streamline piece (network::LineNetwork::streamlines)
+using PartitionId = Id<struct PartitionTag>;    ///< a partition surface
+
+/// \brief An id prints as its index (-1 for none).
+template <class Tag>
+std::ostream& operator<<(std::ostream& os, Id<Tag> id) {
+  return os << id.value;
+}
 
 /// \brief Kind of boundary entity a touching vector can end on.
 enum class EntityKind : std::uint8_t { Face = 0, Edge = 1, Vertex = 2 };

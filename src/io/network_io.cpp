@@ -29,12 +29,12 @@ Grid network_grid(const network::Singularities& sing, const network::LineNetwork
   for (size_t i = 0; i < net.streamlines.size(); ++i) {
     const auto& s = net.streamlines[i];
     if (s.polyline.size() < 2) continue;
-    const bool positive = s.singularity >= 0 && sing.lines[s.singularity].positive();
+    const bool positive = s.singularity.valid() && sing.lines[s.singularity.index()].positive();
     g.add_cell(VtkCell::PolyLine, append_polyline(g, s.polyline));
     data({1, 0, positive ? 1.0 : -1.0, static_cast<double>(s.surface.value), static_cast<double>(s.end),
-          static_cast<double>(s.partition), static_cast<double>(i), static_cast<double>(s.parent),
-          static_cast<double>(s.singularity), s.along_seam ? 1.0 : 0.0,
-          static_cast<double>(s.end_target), static_cast<double>(s.edge)});
+          static_cast<double>(s.partition.value), static_cast<double>(i), static_cast<double>(s.parent.value),
+          static_cast<double>(s.singularity.value), s.along_seam ? 1.0 : 0.0,
+          static_cast<double>(s.end_target), static_cast<double>(s.edge.value)});
   }
   return g;
 }

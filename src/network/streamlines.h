@@ -39,25 +39,25 @@ const char* to_string(LineEnd e);
 
 /// \brief One piece of streamline, on one medial surface.
 struct Streamline {
-  int singularity = -1;            ///< the singularity line its root starts from
-  int parent = -1;                 ///< the piece it continues across a medial edge (-1: a root)
-  int root = -1;                   ///< the root piece (starting at the singularity); itself for a root
-  int partition = -1;              ///< the partition surface it supports (one per root)
+  SingularityId singularity;       ///< the singularity line its root starts from
+  PieceId parent;                  ///< the piece it continues across a medial edge (none: a root)
+  PieceId root;                    ///< the root piece (starting at the singularity); itself for a root
+  PartitionId partition;           ///< the partition surface it supports (one per root)
   MedialSurfaceId surface;         ///< the surface it runs on
   std::vector<Vec3> polyline;      ///< ≥ 1 points on the surface, from its start
   std::vector<double> radius;      ///< ball radius at each point
   std::vector<int> associated;     ///< generator indices its partition surface runs to (paper's t_v × t ≈ n)
   LineEnd end = LineEnd::Open;
   int end_target = -1;             ///< see LineEnd
-  std::vector<int> children;       ///< pieces continuing it (end == MedialEdge)
+  std::vector<PieceId> children;   ///< pieces continuing it (end == MedialEdge)
   /// It went on along the seam it crossed (within 25°): its strips follow the seam, onto the
   /// generators every piece arriving there shared with the sheets along it; it is not closed
   /// onto its sheet's other generator.
   bool along_seam = false;
   /// A root run along this medial edge, from a carried line's end (a medial vertex) to the
-  /// boundary: the border there of a sheet partition (LineNetwork::sheet_partitions). -1: traced
-  /// across its surface.
-  int edge = -1;
+  /// boundary: the border there of a sheet partition (LineNetwork::sheet_partitions). None:
+  /// traced across its surface.
+  MedialEdgeId edge;
   std::string why;                 ///< end == Open: why it could not go on
   double length() const;
 };
@@ -101,19 +101,19 @@ struct NetworkParams {
 /// one end of the line to the one at the other.
 struct SheetPartition {
   MedialSurfaceId surface;
-  int partition = -1;
+  PartitionId partition;
   /// At the line's first and last point: the piece bounding the sheet there (a root along the
   /// sheet's other medial edge at a medial vertex, Streamline::edge; or one started across the
-  /// sheet where the line leaves its edge), or -1.
-  std::array<int, 2> piece{-1, -1};
-  /// Or the Type-1 line that enters the sheet there (an index into Singularities::lines), or -1.
-  std::array<int, 2> line{-1, -1};
+  /// sheet where the line leaves its edge), or none.
+  std::array<PieceId, 2> piece{};
+  /// Or the Type-1 line that enters the sheet there, or none.
+  std::array<SingularityId, 2> line{};
 };
 
 struct LineNetwork {
   std::vector<Streamline> streamlines;
   /// Per singularity line: its root streamlines (3 or 5 per Type-2 point, per Type-1 end).
-  std::vector<std::vector<int>> roots;
+  std::vector<std::vector<PieceId>> roots;
   /// Per singularity line: how many of its ends were seeded (Type-2: 1, the point itself;
   /// Type-1 carried by a medial edge: the ends at a medial vertex, 0–2).
   std::vector<int> seeded_ends;
@@ -121,9 +121,9 @@ struct LineNetwork {
   /// Points where a streamline goes through another it met at more than 45°: a point of
   /// both polylines.
   struct Crossing {
-    int piece = -1;  ///< the piece that crossed
-    int other = -1;  ///< the piece it went through, or -1 for
-    int line = -1;   ///< the Type-1 line entering the surface it went through
+    PieceId piece;       ///< the piece that crossed
+    PieceId other;       ///< the piece it went through, or none for
+    SingularityId line;  ///< the Type-1 line entering the surface it went through
     Vec3 x = Vec3::Zero();
   };
   std::vector<Crossing> crossings;

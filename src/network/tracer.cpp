@@ -141,12 +141,12 @@ std::vector<int> Tracer::shared_generators(MedialSurfaceId s2, const std::vector
 
 int Tracer::new_piece(int singularity, int parent, MedialSurfaceId s) {
   Streamline p;
-  p.singularity = singularity;
-  p.parent = parent;
+  p.singularity = SingularityId(singularity);
+  p.parent = PieceId(parent);
   p.surface = s;
   const int id = static_cast<int>(net_.streamlines.size());
-  p.root = parent < 0 ? id : net_.streamlines[parent].root;
-  p.partition = parent < 0 ? -1 : net_.streamlines[parent].partition;
+  p.root = parent < 0 ? PieceId(id) : net_.streamlines[parent].root;
+  p.partition = parent < 0 ? PartitionId() : net_.streamlines[parent].partition;
   net_.streamlines.push_back(std::move(p));
   triangles_.emplace_back();
   return id;
@@ -162,7 +162,7 @@ void Tracer::push_point(int piece, const SurfacePoint& p) {
 
 int Tracer::generation(int piece) const {
   int g = 0;
-  for (int p = piece; net_.streamlines[p].parent >= 0; p = net_.streamlines[p].parent) ++g;
+  for (int p = piece; net_.streamlines[p].parent.valid(); p = net_.streamlines[p].parent.value) ++g;
   return g;
 }
 

@@ -191,8 +191,8 @@ class Tracer {
   /// Pieces along a seam that project onto a generator their sheet does not have (one carried
   /// on along the seam) lie on the seam: each inner point within half a ball radius of its
   /// medial edge moves onto it (and stays there). Traced on the sheet, they drift into it,
-  /// where the ball no longer touches that generator (i10o's feet on the slope face were
-  /// 8.5–8.8 from points whose ball had shrunk to 7.6).
+  /// where the ball does not touch that generator: their feet on it would lie farther away
+  /// than their ball radius.
   /// Done once the network is complete (the generators come in closing rounds); a piece and
   /// its retraced twin keep one line.
   void snap_to_seams();
@@ -201,7 +201,7 @@ class Tracer {
   /// ends there, where their continuations start): each within a mesh edge of its line, away
   /// from its ends, becomes a point of the line. Their partition surfaces then meet along the
   /// segments from that point to its feet, which both have, rather than across each other's
-  /// triangles (s10o: the line along the arc z = 2.5 and the streamline crossing it there).
+  /// triangles.
   /// A piece and its retraced twin keep one line.
   void pin_seam_crossings();
 

@@ -48,8 +48,7 @@ void Tracer::end_on_boundary(int piece, const std::optional<BoundaryEnd>& end) {
   net_.streamlines[piece].end = LineEnd::Boundary;
   if (!end) return;
   // Where the two generators' feet do not meet along a convex edge, a sheet between a face
-  // and a concave edge ending on it runs into the edge's end (s10o: the wedge's edge z = 5
-  // where it meets the cylinder).
+  // and a concave edge ending on it runs into the edge's end.
   const auto gs = generators(net_.streamlines[piece].surface);
   Vec3 x = end->x;
   if (end->feet_gap < 0.5 * mo_.spacing)

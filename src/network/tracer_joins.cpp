@@ -38,7 +38,7 @@ std::optional<size_t> Tracer::crossing_point(int piece, const PointGrid::Entry& 
   // line shorter than four guards: the sides of a disc's inner square under a small boss
   // are shorter than its balls are large, and their middles are where lines cross them.
   const bool goes_on = o.end == LineEnd::MedialEdge && !o.children.empty();
-  if (o.parent < 0 && o.end == LineEnd::Singularity) guard = std::min(guard, 0.25 * o.length());
+  if (o.parent.value < 0 && o.end == LineEnd::Singularity) guard = std::min(guard, 0.25 * o.length());
   if ((o.polyline[k] - o.polyline.front()).norm() < guard ||
       (!goes_on && (o.polyline[k] - o.polyline.back()).norm() < guard))
     return std::nullopt;
@@ -58,15 +58,15 @@ Tracer::Join Tracer::try_join(int piece, const SurfaceMesh& m, SurfacePoint& p, 
   // Singular points of this surface (other than its own, until it has gone far).
   for (const auto& [key, l] : singular_triangle_) {
     if (key.first != sl.surface.value) continue;
-    if (l == sl.singularity && travelled < 2 * guard) continue;
+    if (l == sl.singularity.value && travelled < 2 * guard) continue;
     const Vec3 c = singular_point(l);
     const double gap = (c - p.x).norm();
     const double capture = capture_radius(l, r);
     // Heading for another singular point: captured within a cone around the direction.
     const bool heading =
-        l != sl.singularity && gap < params_.singular_capture * travelled && sl.polyline.size() >= 2 &&
+        l != sl.singularity.value && gap < params_.singular_capture * travelled && sl.polyline.size() >= 2 &&
         (p.x - sl.polyline[sl.polyline.size() - 2]).normalized().dot((c - p.x) / gap) > std::cos(kPi / 4);
-    if ((gap < capture && (l != sl.singularity || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
+    if ((gap < capture && (l != sl.singularity.value || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
       if (heading && gap >= capture) bend_towards(sl, triangles_[piece], c);
       sl.polyline.push_back(c);
       sl.radius.push_back(radius_at(m, {key.second, c}));
@@ -86,27 +86,27 @@ Tracer::Join Tracer::try_join(int piece, const SurfaceMesh& m, SurfacePoint& p, 
       if (c.other == e.piece && (e.x - c.x).norm() < guard) return false;  // the line just crossed
     // Siblings from the same singularity start together, and lines ending at it arrive
     // there: not a join near the start.
-    const bool at_own = other.singularity == sl.singularity ||
-                        (other.end == LineEnd::Singularity && other.end_target == sl.singularity);
+    const bool at_own = other.singularity.value == sl.singularity.value ||
+                        (other.end == LineEnd::Singularity && other.end_target == sl.singularity.value);
     if (at_own && (e.x - start).norm() < guard) return false;
-    if (other.parent == sl.parent && sl.parent >= 0 && (e.x - start).norm() < guard) return false;
+    if (other.parent.value == sl.parent.value && sl.parent.value >= 0 && (e.x - start).norm() < guard) return false;
     return true;
   });
   if (const Join j = meet_entering_line(piece, m, p, r, guard, crossed); j != Join::None) return j;
   if (!hit) return Join::None;
   // Reaching the first stretch of another singular point's streamline is reaching that point.
   const auto& other = net_.streamlines[hit->piece];
-  if (other.parent < 0 && other.singularity >= 0 && other.singularity != sl.singularity &&
-      sing_.lines[other.singularity].type == SingularityType::Type2 && other.polyline.size() >= 2 &&
+  if (other.parent.value < 0 && other.singularity.value >= 0 && other.singularity.value != sl.singularity.value &&
+      sing_.lines[other.singularity.value].type == SingularityType::Type2 && other.polyline.size() >= 2 &&
       (hit->x - other.polyline.front()).norm() <= (other.polyline[1] - other.polyline.front()).norm() * 1.01) {
     // Not from farther than that point captures traces (see above): go on towards it.
-    const double capture = capture_radius(other.singularity, r);
+    const double capture = capture_radius(other.singularity.value, r);
     if (capture < r && (other.polyline.front() - p.x).norm() > capture) return Join::None;
     sl.polyline.push_back(other.polyline.front());
     sl.radius.push_back(other.radius.front());
     triangles_[piece].push_back(-1);
     sl.end = LineEnd::Singularity;
-    sl.end_target = other.singularity;
+    sl.end_target = other.singularity.value;
     return Join::Ended;
   }
   if (const auto c = crossing_point(piece, *hit, guard)) {
@@ -177,12 +177,12 @@ Tracer::Join Tracer::meet_entering_line(int piece, const SurfaceMesh& m, Surface
 
 bool Tracer::join_arrival(int piece) {
   auto& sl = net_.streamlines[piece];
-  if (sl.parent >= 0 || sl.polyline.size() < 2) return false;
+  if (sl.parent.value >= 0 || sl.polyline.size() < 2) return false;
   const Vec3 c = sl.polyline.front();
   const Vec3 out = (sl.polyline[1] - c).normalized();
   for (size_t i = 0; i < net_.streamlines.size(); ++i) {
     const auto& other = net_.streamlines[i];
-    if (static_cast<int>(i) == piece || other.end != LineEnd::Singularity || other.end_target != sl.singularity ||
+    if (static_cast<int>(i) == piece || other.end != LineEnd::Singularity || other.end_target != sl.singularity.value ||
         other.surface != sl.surface || other.polyline.size() < 3)
       continue;
     // The direction it arrives from, over its last few points (its last step may be a snap).
@@ -193,7 +193,8 @@ bool Tracer::join_arrival(int piece) {
     if (from.norm() <= 0) continue;
     const double cos_this = from.normalized().dot(out);
     bool nearest = true;
-    for (int sib : net_.roots[sl.singularity]) {
+    for (const PieceId sib_id : net_.roots[sl.singularity.value]) {
+      const int sib = sib_id.value;
       const auto& o = net_.streamlines[sib];
       if (sib == piece || o.polyline.size() < 2) continue;
       if (from.normalized().dot((o.polyline[1] - o.polyline.front()).normalized()) > cos_this) nearest = false;

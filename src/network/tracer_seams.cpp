@@ -9,12 +9,12 @@ void Tracer::snap_to_seams() {
   std::set<int> snapped;
   for (size_t i = 0; i < net_.streamlines.size(); ++i) {
     auto& sl = net_.streamlines[i];
-    if (!sl.along_seam || sl.parent < 0) continue;
+    if (!sl.along_seam || sl.parent.value < 0) continue;
     const auto gs = generators(sl.surface);
     if (std::all_of(sl.associated.begin(), sl.associated.end(), [&](int g) { return g == gs[0] || g == gs[1]; }))
       continue;
-    const int e = net_.streamlines[sl.parent].end_target;
-    if (e < 0 || net_.streamlines[sl.parent].end != LineEnd::MedialEdge) continue;
+    const int e = net_.streamlines[sl.parent.value].end_target;
+    if (e < 0 || net_.streamlines[sl.parent.value].end != LineEnd::MedialEdge) continue;
     for (size_t k = 1; k + 1 < sl.polyline.size(); ++k) {
       const auto f = foot_on_medial_edge(mo_, mo_.edges[e], sl.polyline[k]);
       if (!f || (f->point - sl.polyline[k]).norm() > 0.5 * sl.radius[k]) continue;
@@ -33,8 +33,8 @@ void Tracer::snap_to_seams() {
 void Tracer::pin_seam_crossings() {
   std::set<int> pinned;
   for (size_t i = 0; i < net_.streamlines.size(); ++i) {
-    if (!net_.streamlines[i].along_seam || net_.streamlines[i].parent < 0) continue;
-    const int seam = net_.streamlines[net_.streamlines[i].parent].end_target;
+    if (!net_.streamlines[i].along_seam || net_.streamlines[i].parent.value < 0) continue;
+    const int seam = net_.streamlines[net_.streamlines[i].parent.value].end_target;
     const double near = mesh(net_.streamlines[i].surface).mean_edge;
     for (size_t j = 0; j < net_.streamlines.size(); ++j) {
       auto& sl = net_.streamlines[i];
@@ -189,7 +189,7 @@ int Tracer::entered_before(int piece, MedialSurfaceId s2, const Vec3& x2, bool o
   if (it == crossings_.end()) return again;
   for (const auto& c : it->second) {
     const bool elsewhere = c.seam >= 0 && seam >= 0 && c.seam != seam &&
-                           net_.streamlines[c.piece].partition != net_.streamlines[piece].partition;
+                           net_.streamlines[c.piece].partition.value != net_.streamlines[piece].partition.value;
     if ((c.x - x2).norm() < (elsewhere ? mean_edge : near)) again = c.piece;
   }
   return again;
@@ -203,8 +203,8 @@ Tracer::Across Tracer::continue_across(int piece, MedialSurfaceId s2, const Seam
   if (shared.empty()) return Across::Skipped;
   if (!has_field(s2)) {
     // The trace has nowhere to go on: a dangling end of the network.
-    const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
-    net_.streamlines[piece].children.push_back(id);
+    const int id = new_piece(net_.streamlines[piece].singularity.value, piece, s2);
+    net_.streamlines[piece].children.push_back(PieceId(id));
     net_.streamlines[id].associated = shared;
     push_point_raw(id, c.x, c.r);
     net_.streamlines[id].end = LineEnd::Open;
@@ -233,15 +233,16 @@ Tracer::Across Tracer::continue_across(int piece, MedialSurfaceId s2, const Seam
   const bool along = c.seam.edge.valid() && std::abs(d2.dot(c.seam.tangent)) > std::cos(25 * kPi / 180);
   if (along && once_more) {
     const auto& kids = net_.streamlines[piece].children;
-    const auto k = std::find_if(kids.begin(), kids.end(), [&](int id) { return net_.streamlines[id].along_seam; });
+    const auto k =
+        std::find_if(kids.begin(), kids.end(), [&](PieceId id) { return net_.streamlines[id.index()].along_seam; });
     if (k != kids.end()) {
-      add_generator(net_.streamlines[*k].associated, c.only_generator);
-      given_.insert(*k);
+      add_generator(net_.streamlines[k->index()].associated, c.only_generator);
+      given_.insert(k->value);
       return Across::Traced;
     }
   }
-  const int id = new_piece(net_.streamlines[piece].singularity, piece, s2);
-  net_.streamlines[piece].children.push_back(id);
+  const int id = new_piece(net_.streamlines[piece].singularity.value, piece, s2);
+  net_.streamlines[piece].children.push_back(PieceId(id));
   net_.streamlines[id].associated = shared;
   net_.streamlines[id].along_seam = along;
   if (!along && np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
@@ -281,7 +282,7 @@ void Tracer::finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir,
   }
   // A continuation that cannot get into its surface (it meets the border at once) stops
   // here rather than bouncing between the surfaces at a junction.
-  if (!once_more && net_.streamlines[piece].parent >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
+  if (!once_more && net_.streamlines[piece].parent.value >= 0 && net_.streamlines[piece].length() < 0.25 * m.mean_edge) {
     net_.streamlines[piece].end = LineEnd::Open;
     net_.streamlines[piece].why = "stuck at a seam (its continuation met the border at once)";
     return;
@@ -298,7 +299,7 @@ void Tracer::finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir,
     push_point_raw(piece, c.x, c.radius);
   }
   std::set<MedialSurfaceId> taken;
-  for (int k : net_.streamlines[piece].children) taken.insert(net_.streamlines[k].surface);
+  for (const PieceId k : net_.streamlines[piece].children) taken.insert(net_.streamlines[k.index()].surface);
   int joined_to = -1;
   for (MedialSurfaceId s2 : next) {
     if (s2 == s || (once_more && taken.count(s2))) continue;

@@ -65,13 +65,13 @@ void Tracer::seed_type2(int l) {
     const Walk start = walk(m, {line.triangle, c}, std::cos(phi) * e1 + std::sin(phi) * e2, rho);
     const int id = new_piece(l, -1, s);
     auto& p = net_.streamlines[id];
-    p.partition = net_.partitions++;
+    p.partition = PartitionId(net_.partitions++);
     for (int gi : gens)
       if (gi >= 0) p.associated.push_back(gi);
     std::sort(p.associated.begin(), p.associated.end());
     push_point(id, {line.triangle, c});
     push_point(id, start.end);
-    net_.roots[l].push_back(id);
+    net_.roots[l].push_back(PieceId(id));
     if (start.border) {
       finish_on_border(id, start.end, start.direction);
       continue;
@@ -103,7 +103,7 @@ void Tracer::project_entering_type1(int l) {
   const Vec3 dir = (end - line.polyline[line.polyline.size() - 2]).normalized();
   for (const auto& [g, partition] : net_.line_partitions[l]) {
     const int id = new_piece(l, -1, line.surface);
-    net_.streamlines[id].partition = partition;
+    net_.streamlines[id].partition = PartitionId(partition);
     net_.streamlines[id].associated = {g};
     push_point_raw(id, end, radius_at(m, p));
     finish_on_border(id, p, dir);
@@ -165,12 +165,12 @@ void Tracer::seed_carried_type1(int l) {
       const SingularityLine* entering = type1_ending_at(end, true);
       for (auto& sp : sheets) {
         if (entering && entering->surface == sp.surface)
-          sp.line[side] = static_cast<int>(entering - sing_.lines.data());
+          sp.line[side] = SingularityId(static_cast<int>(entering - sing_.lines.data()));
         for (size_t k = first; k < net_.streamlines.size(); ++k)
-          if (net_.streamlines[k].surface == sp.surface) sp.piece[side] = static_cast<int>(k);
-        if (sp.piece[side] >= 0)
+          if (net_.streamlines[k].surface == sp.surface) sp.piece[side] = PieceId(static_cast<int>(k));
+        if (sp.piece[side].valid())
           for (int g : generators(sp.surface))
-            if (g >= 0) add_generator(net_.streamlines[sp.piece[side]].associated, g);
+            if (g >= 0) add_generator(net_.streamlines[sp.piece[side].index()].associated, g);
       }
       continue;
     }
@@ -211,19 +211,19 @@ void Tracer::seed_carried_type1(int l) {
       if (!chosen_s.valid()) continue;
       const int id = new_piece(l, -1, chosen_s);
       auto& piece = net_.streamlines[id];
-      piece.partition = partition;
+      piece.partition = PartitionId(partition);
       piece.associated = {g};
       add_smooth_generators(chosen_s, chosen.start.x, chosen.direction, chosen_n, piece.associated);
       net_.streamlines[id].polyline.push_back(vpos);
       net_.streamlines[id].radius.push_back(mo_.points[mo_.vertices[vid.index()].point].radius);
       triangles_[id].push_back(-1);
       push_point(id, chosen.start);
-      net_.roots[l].push_back(id);
+      net_.roots[l].push_back(PieceId(id));
       chosen.piece = id;
       queue_.push_back(chosen);
     }
     for (auto& sp : sheets)
-      if ((sp.piece[side] = seed_along_edge(l, sp, vid, line.edge)) >= 0) net_.roots[l].push_back(sp.piece[side]);
+      if ((sp.piece[side] = PieceId(seed_along_edge(l, sp, vid, line.edge))).valid()) net_.roots[l].push_back(sp.piece[side]);
   }
 }
 
@@ -243,7 +243,7 @@ std::vector<SheetPartition> Tracer::sheet_partitions(const SingularityLine& line
   for (size_t k = 0; k < gaps.size() && static_cast<int>(k) < extra && gaps[k].first > kPi / 2; ++k) {
     SheetPartition sp;
     sp.surface = gaps[k].second;
-    sp.partition = net_.partitions++;
+    sp.partition = PartitionId(net_.partitions++);
     out.push_back(sp);
   }
   return out;
@@ -266,7 +266,7 @@ int Tracer::seed_along_edge(int l, const SheetPartition& sp, MedialVertexId v, M
     auto& piece = net_.streamlines[id];
     piece.partition = sp.partition;
     piece.associated = across;
-    piece.edge = ve.value;
+    piece.edge = ve;
     const auto& vp = mo_.points[mo_.vertices[v.index()].point];
     push_point_raw(id, vp.position, vp.radius);
     for (size_t k = 0; k < ed.polyline.size(); ++k) {
@@ -311,7 +311,7 @@ void Tracer::seed_transition(int l, const std::vector<std::pair<int, int>>& part
       if (q.triangle < 0 || (probe.border && probe.length < m.mean_edge)) continue;
       const int id = new_piece(l, -1, s);
       auto& piece = net_.streamlines[id];
-      piece.partition = partition;
+      piece.partition = PartitionId(partition);
       piece.associated = {g};
       add_smooth_generators(s, q.x, d, n.normalized(), piece.associated);
       piece.polyline.push_back(end);

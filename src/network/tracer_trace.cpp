@@ -30,7 +30,7 @@ void Tracer::trace(const Seed& seed) {
   std::vector<Crossing> crossed;
   trace_piece(seed, crossed);
   if (!end_at_first_crossing(seed.piece, crossed))
-    for (const auto& c : crossed) net_.crossings.push_back({seed.piece, c.other, c.line, c.x});
+    for (const auto& c : crossed) net_.crossings.push_back({PieceId(seed.piece), PieceId(c.other), SingularityId(c.line), c.x});
 }
 
 void Tracer::trace_piece(const Seed& seed, std::vector<Crossing>& crossed) {
@@ -65,7 +65,7 @@ void Tracer::trace_piece(const Seed& seed, std::vector<Crossing>& crossed) {
       return;
     }
     const auto st = singular_triangle_.find({s.value, p.triangle});
-    if (st != singular_triangle_.end() && st->second != net_.streamlines[piece].singularity) {
+    if (st != singular_triangle_.end() && st->second != net_.streamlines[piece].singularity.value) {
       auto& sl = net_.streamlines[piece];
       const Vec3 c =
           sing_.lines[st->second].polyline.size() == 3 ? sing_.lines[st->second].polyline[1] : sl.polyline.back();

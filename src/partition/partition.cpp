@@ -294,7 +294,8 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
     if (sl.end != network::LineEnd::MedialEdge || sl.polyline.size() < 2) continue;
     const Vec3 x = sl.polyline.back();
     const double r = sl.radius.back();
-    for (int c : sl.children) {
+    for (const PieceId child : sl.children) {
+      const int c = child.value;
       const auto& ch = net.streamlines[c];
       if (ch.polyline.size() < 2 || (ch.polyline.front() - x).norm() > on) continue;
       for (int g : sl.associated) {
@@ -312,14 +313,15 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
       }
     }
     // With several continuations the piece's foot went where the last one's is: the others'
-    // feet near it go there too, where it lies on their generator's closure (s10o: the foot on
-    // the wedge's axis edge moved to the corner at its end, the face along that edge kept its
-    // own foot 0.28 up the edge, and the wedge between the two end segments stayed open).
+    // feet near it go there too, where it lies on their generator's closure: a foot moved to the
+    // corner at an edge's end, with the face along that edge keeping its own foot up the edge,
+    // would leave the wedge between the two end segments open.
     for (int g : sl.associated) {
       const auto moved = out.find({static_cast<int>(i), g, 1});
       if (moved == out.end()) continue;
       const Vec3 f = moved->second;
-      for (int c : sl.children) {
+      for (const PieceId child : sl.children) {
+        const int c = child.value;
         const auto& ch = net.streamlines[c];
         if (ch.polyline.size() < 2 || (ch.polyline.front() - x).norm() > on) continue;
         for (int g2 : ch.associated) {
@@ -351,8 +353,8 @@ int retraced_twin(const network::LineNetwork& net, int piece) {
 /// An earlier piece that `piece` runs along all the way, or -1: on the same surface, both joined
 /// to the same piece, every point of this one within a third of its ball radius of the other's
 /// line (the network's join distance, paper r/3). Next to a seam, the separatrices of a singular
-/// point may all run into the piece that entered its sheet there at once (s14o: four of one
-/// point's five, within 30° of each other): one line traced several times.
+/// point may all run into the piece that entered its sheet there at once (several of one
+/// point's separatrices, within 30° of each other): one line traced several times.
 int traced_before(const network::LineNetwork& net, int piece) {
   const auto& a = net.streamlines[piece];
   if (a.end != network::LineEnd::Streamline || a.end_target < 0 || a.polyline.size() < 2) return -1;
@@ -397,10 +399,10 @@ std::optional<Strip> sheet_strip(const medial::MedialObject& mo, const network::
   for (int side = 0; side < 2; ++side) {
     const Vec3& end = side == 0 ? line.front() : line.back();
     const std::vector<Vec3>* c = nullptr;
-    if (sp.piece[side] >= 0 && net.streamlines[sp.piece[side]].end == network::LineEnd::Boundary)
-      c = &net.streamlines[sp.piece[side]].polyline;
-    else if (sp.line[side] >= 0)
-      c = &sing.lines[sp.line[side]].polyline;
+    if (sp.piece[side].valid() && net.streamlines[sp.piece[side].index()].end == network::LineEnd::Boundary)
+      c = &net.streamlines[sp.piece[side].index()].polyline;
+    else if (sp.line[side].valid())
+      c = &sing.lines[sp.line[side].index()].polyline;
     if (!c || c->size() < 2 || (c->front() - end).norm() > 1e-9 * model.diagonal ||
         exact.distance_to_boundary_fast(c->back()) > 0.5 * mo.spacing)
       return std::nullopt;
@@ -469,9 +471,9 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
       }
       BoundaryLine bl;
       bl.streamline = static_cast<int>(i);
-      bl.singularity = sl.singularity;
+      bl.singularity = sl.singularity.value;
       bl.generator = g;
-      bl.partition = sl.partition;
+      bl.partition = sl.partition.value;
       const int id = static_cast<int>(i);
       const auto kept = projector.project(sl.polyline, g, bl, &sl.radius, {seam(id, g, 0), seam(id, g, 1)});
       projector.record(std::move(bl), kept);
@@ -490,7 +492,7 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
   for (size_t l = 0; l < sing.lines.size() && l < net.sheet_partitions.size(); ++l)
     for (const auto& sp : net.sheet_partitions[l])
       if (auto st = sheet_strip(mo, sing, net, model, exact, static_cast<int>(l), sp))
-        projector.add(sp.partition, static_cast<int>(l), std::move(*st));
+        projector.add(sp.partition.value, static_cast<int>(l), std::move(*st));
 }
 
 /// A piece projected onto one of its sheet's generators only (the other would put a dihedral
@@ -577,9 +579,9 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
     const auto& sl = net.streamlines[c.piece];
     BoundaryLine bl;
     bl.streamline = c.piece;
-    bl.singularity = sl.singularity;
+    bl.singularity = sl.singularity.value;
     bl.generator = c.generator;
-    bl.partition = sl.partition;
+    bl.partition = sl.partition.value;
     bl.points = std::move(c.feet);
     for (size_t k = 0; k < bl.points.size(); ++k) bl.index.push_back(static_cast<int>(k));
     projector.record(std::move(bl), sl.polyline);
@@ -589,7 +591,7 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
     for (const Vec3& x : bl.points)
       out.max_boundary_gap = std::max(out.max_boundary_gap, exact.distance_to_boundary_fast(x) / model.diagonal);
   for (const auto& sheets : net.sheet_partitions)
-    for (const auto& sp : sheets) out.sheet_surfaces += !out.surfaces[sp.partition].strips.empty();
+    for (const auto& sp : sheets) out.sheet_surfaces += !out.surfaces[sp.partition.index()].strips.empty();
   out.crossings = find_crossings(out.surfaces, cell);
   out.open = open_border(out.surfaces, exact, tolerance, cell);
   return std::move(out);

@@ -164,8 +164,8 @@ TEST(Geometry, ExactProjectionOnABox) {
 
 // A closed edge (a whole circle: the round boss's foot, the disc's rims) has no ends: a point
 // whose nearest point on it is its vertex projects there, at its distance, in both the
-// closed-form and OCCT's projections. (It had no foot: the footprint of the boss's sheets lost
-// the vertex on the x axis, and a notch in their mesh bent the partition surface there.)
+// closed-form and OCCT's projections (without a foot there, the footprint of the boss's sheets
+// would lose that vertex, and a notch in their mesh bend the partition surface).
 TEST(Geometry, ClosedEdgeProjectsOntoItsVertex) {
   int closed = 0;
   for (const char* input : {"builtin:plate_cyl_boss", "builtin:disc"}) {
@@ -364,9 +364,8 @@ TEST(Geometry, BadInputGivesOneClearLine) {
 }
 
 // The strips of one id that lie on one plane become planar faces, all or none: a bent
-// surface's strips all stay ruled, even its flat ones. (Making those planar one by one cut
-// HexMe s02's split from 28 s to 0.2 s, but left s03's blocks meshing with inverted hexes at
-// diagonal / 50 before smoothing; see the README.)
+// surface's strips all stay ruled, even its flat ones (docs/decisions.md: planar faces one by
+// one split faster but gave inverted hexes).
 TEST(RuledFaces, PlanarFacesAllOrNoneOfAnId) {
   using V = Eigen::Vector3d;
   const RuledStrip triangle{{V(0, 0, 1), V(1, 0, 0)}, {V(1, 0, 1), V(1, 0, 0)}, 0};  // collapsed end

@@ -61,8 +61,7 @@ void check_invariants(const std::string& input) {
   EXPECT_LE(run.report["medial"]["max_radius_error"].get<double>(), tol);
   EXPECT_EQ(run.report["medial"]["checked_points"].get<int>(), static_cast<int>(mo.points.size()));
   // Footprint vertices whose ball was not found leave notches in their sheets: few of them
-  // (a ratchet: 2.9 % on s10o at worst, 0.05 % on the round boss since closed edges have no
-  // ends; it was a notch there that bent a partition surface).
+  // (a notch can bend a partition surface).
   EXPECT_GT(mo.lifted_points, 0);
   EXPECT_LE(mo.failed_lifts, 0.03 * mo.lifted_points);
   EXPECT_EQ(run.report["medial"]["failed_lifts"].get<int>(), mo.failed_lifts);
@@ -192,11 +191,11 @@ void expect_sheet_borders_meet(const std::string& input, double allowed) {
 
 // Between a generator and one in its closure (a concave edge and the corner at its end, a
 // face and its concave edge) there is no sheet: where the nearest point passes from one to the
-// other, the ball touches both at one foot. s10o had three such (its wedge's concave edge z = 5
-// and the corner at the sphere's centre, the wedge face and its two concave edges): strips in
-// the planes where the sheets of other generators change their nearest entity smoothly, which
-// sent streamlines across the solid. A sheet between such generators would have to touch them
-// at two feet at most of its points.
+// other, the ball touches both at one foot (s10o: its wedge's concave edge z = 5 and the corner
+// at the sphere's centre, the wedge face and its two concave edges). Such a sheet would be a
+// strip in a plane where the sheets of other generators change their nearest entity smoothly,
+// sending streamlines across the solid. A sheet between such generators would have to touch
+// them at two feet at most of its points.
 void expect_no_sheet_within_a_closure(const std::string& input) {
   const auto& run = medial_run(input);
   const auto& mo = run.medial;

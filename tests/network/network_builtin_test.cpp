@@ -32,10 +32,11 @@ TEST(NetworkPaperCases, HalfDiscTwoNegativesJoinedByOneSeparatrix) {
   int joining = 0, to_boundary = 0;
   for (size_t l = 0; l < 2; ++l) {
     ASSERT_EQ(net.roots[l].size(), 3u);
-    for (int r : net.roots[l]) {
+    for (const PieceId root : net.roots[l]) {
+      const int r = root.value;
       const auto& s = net.streamlines[r];
       const bool joins_other = (s.end == LineEnd::Singularity && s.end_target == 1 - static_cast<int>(l)) ||
-                               (s.end == LineEnd::Streamline && net.streamlines[s.end_target].singularity == 1 - static_cast<int>(l));
+                               (s.end == LineEnd::Streamline && net.streamlines[s.end_target].singularity.value == 1 - static_cast<int>(l));
       if (joins_other) {
         ++joining;
         continue;
@@ -81,12 +82,14 @@ TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
   for (size_t l = 0; l < sing.lines.size(); ++l) {
     if (!sing.lines[l].positive()) continue;
     int across = 0;
-    for (int r : net.roots[l]) {
+    for (const PieceId root : net.roots[l]) {
+      const int r = root.value;
       // Follow the root's pieces to the one on the boss's mid-surface, if any.
       std::vector<int> path{r};
       std::function<bool(int)> reach = [&](int p) {
         if (net.streamlines[p].surface.value == boss_sheet) return true;
-        for (int ch : net.streamlines[p].children) {
+        for (const PieceId child : net.streamlines[p].children) {
+          const int ch = child.value;
           path.push_back(ch);
           if (reach(ch)) return true;
           path.pop_back();
@@ -102,7 +105,7 @@ TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
       const int last_piece = path.back();
       const auto& last = net.streamlines[last_piece];
       ASSERT_EQ(last.end, LineEnd::Streamline) << "line " << l;
-      const int target = net.streamlines[last.end_target].singularity;
+      const int target = net.streamlines[last.end_target].singularity.value;
       ASSERT_TRUE(sing.lines.at(target).positive()) << "line " << l;
       const Eigen::Vector3d here = sing.lines[l].polyline[1], there = sing.lines[target].polyline[1];
       EXPECT_LT((here.head<2>() + there.head<2>()).norm(), 0.05 * here.head<2>().norm())
@@ -110,16 +113,17 @@ TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
       // On the way, it crossed two sides of the negative points' square.
       int sides = 0;
       for (const auto& x : net.crossings) {
-        if (x.piece != last_piece && x.piece != last.end_target) continue;
-        if (x.other < 0 || net.streamlines[x.other].surface.value != boss_sheet) continue;
-        const auto& side = net.streamlines[x.other];
-        if (side.parent < 0 && !sing.lines[side.singularity].positive() && side.end == LineEnd::Singularity) ++sides;
+        if (x.piece.value != last_piece && x.piece.value != last.end_target) continue;
+        if (!x.other.valid() || net.streamlines[x.other.index()].surface.value != boss_sheet) continue;
+        const auto& side = net.streamlines[x.other.index()];
+        if (!side.parent.valid() && !sing.lines[side.singularity.index()].positive() && side.end == LineEnd::Singularity) ++sides;
       }
       EXPECT_EQ(sides, 2) << "line " << l;
       // The break: the other piece from the same seam ends on the boundary.
       const auto& split = net.streamlines[path[path.size() - 2]];
       ASSERT_EQ(split.children.size(), 2u) << "line " << l;
-      for (int ch : split.children) {
+      for (const PieceId child : split.children) {
+        const int ch = child.value;
         if (ch == path.back()) continue;
         for (int leaf : leaves(net, ch)) EXPECT_EQ(net.streamlines[leaf].end, LineEnd::Boundary) << "line " << l;
       }
@@ -140,8 +144,9 @@ TEST(NetworkPaperCases, PlatePartitionSurfacesAreInradiusByThickness) {
     EXPECT_EQ(net.fallback_seeds, 0) << spec;
     ASSERT_EQ(static_cast<int>(net.roots.at(0).size()), n == 3 ? 3 : 5) << spec;
     const double inradius = 2 * std::cos(M_PI / n), thickness = 0.4;  // builtin defaults: radius 2, length 0.4
-    for (int r : net.roots[0]) {
-      const auto& ps = c.run.partition.surfaces.at(net.streamlines[r].partition);
+    for (const PieceId root : net.roots[0]) {
+      const int r = root.value;
+      const auto& ps = c.run.partition.surfaces.at(net.streamlines[r].partition.index());
       EXPECT_NEAR(ps.area, inradius * thickness, 0.03 * inradius * thickness) << spec;
       for (int leaf : leaves(net, r)) EXPECT_EQ(net.streamlines[leaf].end, LineEnd::Boundary) << spec;
     }
@@ -180,7 +185,7 @@ TEST(NetworkPaperCases, CrossingStreamlinesShareTheirCrossingPoint) {
     for (const auto& c : net.crossings) {
       std::array<Eigen::Vector3d, 2> tangent;
       for (int side = 0; side < 2; ++side) {
-        const auto& pl = net.streamlines.at(side == 0 ? c.piece : c.other).polyline;
+        const auto& pl = net.streamlines.at((side == 0 ? c.piece : c.other).index()).polyline;
         const auto it = std::find(pl.begin(), pl.end(), c.x);
         ASSERT_NE(it, pl.end()) << spec << ": the crossing is not a point of piece " << (side ? c.other : c.piece);
         const size_t k = it - pl.begin();

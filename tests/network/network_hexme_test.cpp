@@ -38,10 +38,7 @@ TEST(NetworkCurved, CompleteNetworks) {
 // sheet between the plate's faces goes on into the one between the bottom and the rib's slope.
 // The medial stage keeps no medial edge there: a piece reaching such a border goes on into the
 // sheet continuing its own, where it reached it (its continuation starts within a mesh edge of
-// the piece's end). Every piece that ends on the boundary ends at it. (Until the traces
-// stopped jumping to a medial edge farther away, two of i10o's pieces also crossed such
-// borders next to the boundary, where its plate's face y = 0 ends at the half-disc's cylinder;
-// no model's piece now comes there.)
+// the piece's end). Every piece that ends on the boundary ends at it.
 TEST(NetworkSeams, SmoothSheetsMeetingWithoutAMedialEdgeAreCrossed) {
   for (const std::string model : {"i10o_simp.step", "s10o_cyl_cutsphere.step"}) {
     const auto& c = test::network_case(test::model_path("hexme/" + model));
@@ -57,8 +54,8 @@ TEST(NetworkSeams, SmoothSheetsMeetingWithoutAMedialEdgeAreCrossed) {
       if (sl.end != LineEnd::MedialEdge || sl.end_target >= 0) continue;
       // Continued where no medial edge is (end_target −1).
       const double edge = network::build_surface_mesh(mo, sl.surface).mean_edge;
-      for (int ch : sl.children) {
-        const auto& child = net.streamlines[ch];
+      for (const PieceId ch : sl.children) {
+        const auto& child = net.streamlines[ch.index()];
         EXPECT_NE(child.surface, sl.surface);
         if (child.polyline.size() < 2) continue;
         EXPECT_LT((child.polyline[1] - sl.polyline.back()).norm(), 2 * edge) << model << ": piece " << ch;
@@ -85,7 +82,8 @@ TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
   for (const auto& [p, g] : net.closed) {
     const auto& sl = net.streamlines[p];
     EXPECT_TRUE(std::binary_search(sl.associated.begin(), sl.associated.end(), g)) << "piece " << p;
-    for (int ch : sl.children) {
+    for (const PieceId child : sl.children) {
+      const int ch = child.value;
       const auto& assoc = net.streamlines[ch].associated;
       carried += std::find(assoc.begin(), assoc.end(), g) != assoc.end();
     }
@@ -102,11 +100,8 @@ TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
 // A sheet between a face and a concave edge that ends on it runs into the edge's end, a vertex
 // of the solid on both generators, where their feet do not meet along a convex edge. A piece
 // ending on the boundary within two spacings of such a vertex ends at it (its strips then end
-// on the boundary: s10o's last open border, 0.2 long, was the end segment of a piece stopped
-// 0.2 short of where the wedge's edge z = 5 meets the cylinder). That piece, and one of i10o's
-// that ended at such a vertex, came there after a trace had jumped to a medial edge farther
-// away than the seam it reached; since traces go on where they reach a seam, no piece of these
-// models runs into such a vertex, and none ends near one.
+// on the boundary; a piece stopped short of the vertex leaves its end segment open). On these
+// models no piece runs into such a vertex: the test checks that none ends near one.
 TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
   for (const char* model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
     const auto& c = test::network_case(test::model_path(std::string("hexme/") + model));
@@ -115,7 +110,7 @@ TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
     const double on = 1e-9 * b.diagonal;
     int at_corner = 0;
     for (const auto& sl : c.run.network.streamlines) {
-      if (sl.end != LineEnd::Boundary || sl.edge >= 0 || sl.polyline.size() < 2) continue;
+      if (sl.end != LineEnd::Boundary || sl.edge.valid() || sl.polyline.size() < 2) continue;
       const auto gens = mo.surfaces[sl.surface.index()].generators;
       const Eigen::Vector3d x = sl.polyline.back();
       for (const auto& v : b.vertices) {
@@ -144,11 +139,9 @@ TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
 
 // A piece running along a seam has, as points of its line, the points where other pieces
 // crossed that seam (their ends there): their partition surfaces then meet along the segments
-// from that point to its feet, which both have. On s10o the line along the arc z = 2.5 under
-// the wedge and the streamline crossing the arc halfway had strips crossing each other's
-// triangles there (a crossing pair). That line came from a trace that had jumped to the arc
-// from the side of the wedge's quarter it reached; now only s14o has lines along a seam that
-// others cross.
+// from that point to its feet, which both have; otherwise their strips cross each other's
+// triangles there (a crossing pair). Of these models, the cube with a spherical corner (s14o)
+// has lines along a seam that others cross.
 TEST(NetworkSeams, LinesAlongASeamHaveItsCrossingPoints) {
   int shared = 0;
   for (const char* model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
@@ -156,8 +149,8 @@ TEST(NetworkSeams, LinesAlongASeamHaveItsCrossingPoints) {
     const auto& net = c.run.network;
     const auto& mo = c.run.medial;
     for (const auto& along : net.streamlines) {
-      if (!along.along_seam || along.parent < 0 || along.polyline.size() < 2) continue;
-      const int seam = net.streamlines[along.parent].end_target;
+      if (!along.along_seam || !along.parent.valid() || along.polyline.size() < 2) continue;
+      const int seam = net.streamlines[along.parent.index()].end_target;
       const double edge = network::build_surface_mesh(mo, along.surface).mean_edge;
       for (const auto& o : net.streamlines) {
         if (o.end != LineEnd::MedialEdge || o.end_target != seam || o.children.empty() || &o == &along) continue;
@@ -183,10 +176,9 @@ TEST(NetworkSeams, LinesAlongASeamHaveItsCrossingPoints) {
 // z = 2.5 has one negative Type-2 point, whose three separatrices run to the arc and to the
 // sides x = 0 and y = 0. Those sides are no medial edge: there the sheet goes on tangentially
 // into the sheets between the bottom and the wedge's concave edges. A trace reaching such a
-// side went on from the nearest medial edge within half a ball radius instead (the arc, 0.9
-// away), and the line turned along the side to it: two of the three separatrices ended on the
-// arc, and one's partition surface crossed the plane y = 0's. They go on where they reach the
-// side, into the sheet continuing theirs.
+// side goes on where it reaches it, into the sheet continuing its own, not from the nearest
+// medial edge within half a ball radius (the arc, 0.9 away), which would turn the line along
+// the side and make its partition surface cross the plane y = 0's.
 TEST(NetworkSeams, TracesReachingATangentSeamCrossItThere) {
   const auto& c = test::network_case(test::model_path("hexme/s10o_cyl_cutsphere.step"));
   const auto& net = c.run.network;
@@ -201,7 +193,7 @@ TEST(NetworkSeams, TracesReachingATangentSeamCrossItThere) {
   ASSERT_GE(line, 0);
   int on_arc = 0, on_side = 0;
   for (const auto& s : net.streamlines) {
-    if (s.parent >= 0 || s.singularity != line) continue;
+    if (s.parent.valid() || s.singularity.value != line) continue;
     const Eigen::Vector3d x = s.polyline.back();
     if (std::abs(std::hypot(x.x(), x.y()) - 2.5) < mo.spacing) {
       ++on_arc;
@@ -247,12 +239,9 @@ TEST(NetworkLookup, FootOnAFaceIsItsNearestPoint) {
 
 // A continuation that sets off along the seam it crosses (within 25°) carries the partition
 // surface along the seam, projected onto the generators the ball touches at its start (the
-// seam point), not onto its sheet's other generator unless touched there. On i10o the two
-// lines up the slope face x–z used to turn along the seam over the hole, and the piece along
-// it took the other slope face too: a strip 18 units long whose ends nothing covered, i10o's
-// whole open border (0.088 diagonals). (They turned there because their traces had jumped to
-// that medial edge from the seam they reached, 2.9 and 2.5 away; they now cross that seam, and
-// only s14o has pieces along a seam.) i10o's partition surfaces close, with no crossing.
+// seam point), not onto its sheet's other generator unless touched there: a piece along a seam
+// that took the sheet's other generator too would give a strip whose ends nothing covers.
+// These models' partition surfaces close, with no crossing.
 TEST(NetworkSeams, PiecesAlongASeamFollowItTogether) {
   int along = 0;
   for (const char* model : {"i10o_simp.step", "s14o_cube_corner_sub_sphere.step", "s10o_cyl_cutsphere.step"}) {
@@ -324,12 +313,11 @@ TEST(NetworkEnteringLines, OneLineAcrossTheSheetMetByStreamlinesAndCarriedOnAcro
 }
 
 // s05o, a cube with a dome on its face y = 1, is symmetric under quarter turns about the
-// dome's axis. Its cross fields had three positive points, each within half a spacing of the
-// medial edge running from the centre to one of the top corners (the fourth corner had none):
-// points of the sheet's first ring of triangles, where the field is that of the border's
-// frames. Their streamlines ran into the edge at once and their partition surfaces crossed
-// (4 pairs). They are dropped as border points: what is left is symmetric, and no partition
-// surface crosses another.
+// dome's axis. Its cross fields have positive points within half a spacing of the medial edges
+// running from the centre to the top corners (not at every corner): points of the sheet's first
+// ring of triangles, where the field is that of the border's frames. Their streamlines would
+// run into the edge at once and their partition surfaces cross. They are dropped as border
+// points: what is left is symmetric, and no partition surface crosses another.
 TEST(NetworkSingularities, PointsOnASheetBorderAreDropped) {
   const auto& c = test::network_case(test::model_path("hexme/s05o_cube_sphere.step"));
   const auto& sing = c.run.singularities;

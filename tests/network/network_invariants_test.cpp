@@ -55,8 +55,9 @@ TEST_P(NetworkOnEveryModel, EveryStreamlineEndsSomewhereValid) {
       }
       case LineEnd::MedialEdge:
         EXPECT_FALSE(s.children.empty()) << "piece " << i;
-        for (int ch : s.children) {
-          EXPECT_EQ(net.streamlines[ch].parent, static_cast<int>(i));
+        for (const PieceId child_id : s.children) {
+          const int ch = child_id.value;
+          EXPECT_EQ(net.streamlines[ch].parent, PieceId(static_cast<int>(i)));
           EXPECT_LT((net.streamlines[ch].polyline.front() - end).norm(), 3 * mo.spacing) << "piece " << i;
           // A continuation keeps a boundary entity of its parent, or goes on from a concave
           // edge's strip to a face that the edge bounds, touched at the same point.
@@ -102,7 +103,7 @@ TEST_P(NetworkOnEveryModel, StreamlinesLieOnTheirSurface) {
   const double diag = c.run.boundary.diagonal;
   std::map<int, network::SurfaceMesh> meshes;
   for (const auto& s : c.run.network.streamlines) {
-    if (s.edge >= 0) continue;
+    if (s.edge.valid()) continue;
     auto it = meshes.find(s.surface.value);
     if (it == meshes.end()) it = meshes.emplace(s.surface.value, network::build_surface_mesh(mo, s.surface)).first;
     for (size_t k = 1; k + 1 < s.polyline.size(); ++k) {  // the ends may sit on a seam or a singular point
@@ -161,7 +162,7 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
   EXPECT_NEAR(faces.area(), mesh_area, 0.03 * mesh_area + 1e-12);
   std::set<int> used;
   for (const auto& s : net.streamlines)
-    if (s.partition >= 0) used.insert(s.partition);
+    if (s.partition.valid()) used.insert(s.partition.value);
   for (int p : used) {
     if (p >= static_cast<int>(part.surfaces.size())) continue;
     const auto& root_pieces = part.surfaces[p];
@@ -173,7 +174,7 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
     bool only_stubs = true;
     for (size_t i = 0; i < net.streamlines.size(); ++i) {
       const auto& s = net.streamlines[i];
-      if (s.partition == p && s.length() > mo.spacing && !on_earlier_line.count(static_cast<int>(i))) only_stubs = false;
+      if (s.partition.value == p && s.length() > mo.spacing && !on_earlier_line.count(static_cast<int>(i))) only_stubs = false;
     }
     if (only_stubs) continue;
     EXPECT_GT(root_pieces.area, 0) << "partition " << p;
@@ -186,11 +187,8 @@ INSTANTIATE_TEST_SUITE_P(Models, NetworkOnEveryModel, ::testing::ValuesIn(test::
 class NetworkOnEveryModelAndCurved : public ::testing::TestWithParam<std::string> {};
 
 // Nor is a singular point within that distance of a border of its sheet that is no medial edge
-// (where the sheet goes on tangentially into another, away from the boundary): s10o had a
-// positive point 0.08 from where its sheet of the sphere and the wedge's face x = 0 meets the
-// one of the sphere and the wedge's axis edge (y = 0), next to where the sheets around the
-// wedge's corner all meet. Three of its five separatrices reached that seam within 0.16 and
-// their partition surfaces crossed each other (2 pairs).
+// (where the sheet goes on tangentially into another, away from the boundary): the separatrices
+// of such a point reach that seam at once, and their partition surfaces cross each other.
 TEST_P(NetworkOnEveryModelAndCurved, NoPointOnASheetBorderWithoutAMedialEdge) {
   const double within = network::SingularityParams{}.border_distance;
   {

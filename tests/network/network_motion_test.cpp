@@ -26,11 +26,11 @@ class NetworkRobustness : public ::testing::TestWithParam<std::string> {};
 // and shift (every coordinate of the medial object changes in its last digits, and ties in the
 // Delaunay step break another way), each model keeps its singularities (type and index), the
 // streamlines of each, no dangling end, and its open border and crossings where they were 0.
-// The long prisms' and the round boss's junction frames are singular or nearly so: before the
-// corner points were dropped, such motions gave them spurious Type-2 points there. On the plate
-// with a round boss, the 1e-5 turn put a seam crossing's foot on a sliver, whose centroid sent
-// the continuation the wrong way along the seam (2 units of open border) before the side was
-// taken from the sheet's mesh around the foot.
+// The long prisms' and the round boss's junction frames are singular or nearly so (such motions
+// could make spurious Type-2 points there, were corner points kept); on the plate with a round
+// boss, the 1e-5 turn puts a seam crossing's foot on a sliver, whose centroid would send the
+// continuation the wrong way along the seam (the side is taken from the sheet's mesh around
+// the foot).
 TEST_P(NetworkRobustness, TinyRigidMotionsKeepTheNetwork) {
   namespace fs = std::filesystem;
   const fs::path dir = test::temp_path("moved_" + test::model_name(GetParam()));

@@ -31,7 +31,7 @@ inline std::vector<int> leaves(const network::LineNetwork& net, int root) {
     const int p = stack.back();
     stack.pop_back();
     if (net.streamlines[p].children.empty()) out.push_back(p);
-    for (int c : net.streamlines[p].children) stack.push_back(c);
+    for (const PieceId c : net.streamlines[p].children) stack.push_back(c.value);
   }
   return out;
 }

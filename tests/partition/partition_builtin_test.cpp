@@ -80,7 +80,7 @@ TEST(PartitionOpenBorder, FlipPrismTransitionCutsTheWholeSection) {
   EXPECT_NEAR(flat, section, 0.05 * section);
   int from_transition = 0;
   for (const auto& sl : flip_run.run.network.streamlines)
-    from_transition += sl.parent < 0 && (sl.polyline.front() - carried->polyline.back()).norm() < 1e-9;
+    from_transition += !sl.parent.valid() && (sl.polyline.front() - carried->polyline.back()).norm() < 1e-9;
   EXPECT_EQ(from_transition, 2);  // one on each other sheet holding the third face
   EXPECT_GT(flip.closing_strips, 0);
 }
@@ -119,7 +119,7 @@ TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
   const Eigen::Vector3d mid = axis[axis.size() / 2];
   std::set<int> corners;
   for (const auto& sp : sheets) {
-    const auto& ps = part.surfaces[sp.partition];
+    const auto& ps = part.surfaces[sp.partition.index()];
     ASSERT_EQ(ps.strips.size(), 2u);  // the sheet, and its bottom root's strip onto the end face
     EXPECT_LT(distance(ps, mid), 1e-6 * diag);
     // It runs to corner edge A (x = y = 0) or B (x = 2, y = 0) at that height.
@@ -144,15 +144,15 @@ TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
     EXPECT_GE(off, 0);
     EXPECT_LT(off, 1e-3 * diag) << "sheet " << sp.surface.value;
     // Bounded at the bottom vertex by a root along the sheet's medial edge to the end face's corner.
-    ASSERT_GE(sp.piece[0], 0);
-    const auto& root = net.streamlines[sp.piece[0]];
-    EXPECT_EQ(root.parent, -1);
-    EXPECT_GE(root.edge, 0);
+    ASSERT_TRUE(sp.piece[0].valid());
+    const auto& root = net.streamlines[sp.piece[0].index()];
+    EXPECT_FALSE(root.parent.valid());
+    EXPECT_TRUE(root.edge.valid());
     EXPECT_EQ(root.end, LineEnd::Boundary);
     EXPECT_EQ(root.partition, sp.partition);
     EXPECT_LT((root.polyline.front() - axis.front()).norm(), 1e-9 * diag);
     EXPECT_LT(std::min(root.polyline.back().norm(), (root.polyline.back() - Eigen::Vector3d(2, 0, 0)).norm()), 1e-9 * diag);
-    const auto& edge = mo.edges[root.edge];
+    const auto& edge = mo.edges[root.edge.index()];
     for (size_t k = 0; k < root.polyline.size(); ++k) {  // the medial edge's points: its balls touch the boundary
       EXPECT_NEAR(root.radius[k], c.exact->distance_to_boundary(root.polyline[k]), 1e-4 * diag) << k;
       if (k == 0 || k + 1 == root.polyline.size()) continue;  // the medial vertex, the solid's corner
@@ -161,7 +161,7 @@ TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
     }
     EXPECT_NE(std::find(edge.surfaces.begin(), edge.surfaces.end(), sp.surface), edge.surfaces.end());
     // And at the top, where the line leaves the axis, by a streamline across it or the entering line.
-    EXPECT_TRUE(sp.piece[1] >= 0 || sp.line[1] >= 0);
+    EXPECT_TRUE(sp.piece[1].valid() || sp.line[1].valid());
   }
   EXPECT_EQ(corners.size(), 2u);
   int at_axis = 0;

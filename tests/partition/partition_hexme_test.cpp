@@ -19,22 +19,10 @@ using test::expect_streamlines_by_valence;
 using test::leaves;
 using test::singular_point;
 
-// The generic HexMe models outside network_inputs() (a few of their boundary-line points are
-// off, above) close too: their partition surfaces end on the boundary or on each other, and meet
-// only along shared lines. This was a ratchet while they were worked on: in session 11 s10o
-// had 2.09 diagonals of open border and 8 crossing pairs, s14o 1.61 and 4, i10o 1.63 and 10.
-// i10o closed once its entering lines were met by streamlines and carried on across seams, its
-// carried lines' transitions closed, closed pieces went on across seams onto the generator
-// closing them, pieces crossed the seams where one smooth sheet changes generator without a
-// medial edge, and pieces setting off along a seam kept to the generators shared across it.
-// s14o closed once a piece reaching a seam stopped joining one of another partition surface
-// that entered the next sheet across another medial edge, and a piece running along an earlier
-// one all the way added no strips where that one has them. s10o closed once its medial object
-// had no sheets between a generator and one in its closure, the continuations at a seam point
-// went to their piece's moved foot, pieces running into a concave edge's end stopped there, and
-// a piece along a seam had the points where others crossed it (0 and 3); its last crossings
-// went once traces reaching a tangent seam went on there rather than from a medial edge 0.9
-// away, and a singular point 0.08 from such a seam was dropped as a border point.
+// The generic HexMe models with curved faces close too: their partition surfaces end on the
+// boundary or on each other, and meet only along shared lines (docs/method.md, stage 6, lists
+// the rules this takes: entering lines met and carried on, closing rounds, seams without medial
+// edges crossed, pieces along seams, feet moved at seam points, border points dropped).
 TEST(PartitionOpenBorder, CurvedHexMeModelsCloseWithoutCrossings) {
   for (const std::string model : {"s10o_cyl_cutsphere.step", "s14o_cube_corner_sub_sphere.step", "i10o_simp.step"}) {
     const auto& run = test::network_case(test::model_path("hexme/" + model)).run;
@@ -42,11 +30,9 @@ TEST(PartitionOpenBorder, CurvedHexMeModelsCloseWithoutCrossings) {
     EXPECT_EQ(p.open.length, 0) << model << ": surface " << p.open.worst_surface << " ends " << p.open.worst
                                 << " inside at " << p.open.worst_at.transpose();
     EXPECT_TRUE(p.crossings.empty()) << model << ": " << p.crossings.size() << " crossing pairs";
-    // Two pieces tracing one medial line towards each other (i10o's rib top) give it one strip
-    // per generator, not two in one place (which had also hidden open border: each covered
-    // the other's end segments). s10o had two until its traces stopped turning along the
-    // sides of the wedge's quarter: a line going round the cylinder's axis came back along
-    // its own first piece on the next sheet.
+    // Two pieces tracing one medial line towards each other give it one strip per generator,
+    // not two in one place (which would also hide open border: each covers the other's end
+    // segments).
     for (const auto& pair : coincident_strips(p, 1e-4 * run.boundary.diagonal))
       ADD_FAILURE() << model << ": two strips in one place: " << pair;
   }
@@ -81,10 +67,10 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
       const auto& sl = net.streamlines[key.first];
       if (sl.end != LineEnd::MedialEdge) continue;
       std::vector<Eigen::Vector3d> near;
-      for (int ch : sl.children)
+      for (const PieceId child : sl.children)
         for (const auto& [key2, fc] : ends) {
-          if (key2.first != ch) continue;
-          const auto& assoc = net.streamlines[ch].associated;
+          if (key2.first != child.value) continue;
+          const auto& assoc = net.streamlines[child.index()].associated;
           if (std::count(assoc.begin(), assoc.end(), key.second) ||
               std::count(sl.associated.begin(), sl.associated.end(), key2.second))
             continue;
@@ -94,11 +80,11 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
         }
       // And every continuation's foot near it that could lie there (the piece's foot is on
       // the closure of its generator) does: with several continuations, each goes to the
-      // one foot (s10o: the corner at the end of the wedge's axis edge, where a foot on the
-      // face along that edge had stayed 0.28 up it, leaving a wedge 2.5 long open).
-      for (int ch : sl.children)
+      // one foot (s10o: the corner at the end of the wedge's axis edge; a foot on the face
+      // along that edge left up it would leave a wedge open).
+      for (const PieceId child : sl.children)
         for (const auto& [key2, fc] : ends) {
-          if (key2.first != ch || std::count(sl.associated.begin(), sl.associated.end(), key2.second)) continue;
+          if (key2.first != child.value || std::count(sl.associated.begin(), sl.associated.end(), key2.second)) continue;
           if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
           const auto there = network::closest_on_generator(mo.generators[key2.second], b, *c.exact, fp.second);
           if (there && (*there - fp.second).norm() <= same) wedges += (fc.first - fp.second).norm() > same;
