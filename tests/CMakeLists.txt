@@ -60,3 +60,9 @@ target_compile_definitions(test_cli PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}"
 target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli medialhex)
 mhx_test(model.cli test_cli model 20)
+
+# No function in src/ over 150 lines, no source file over 800 (docs/architecture.md).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME unit.code_size COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function-lengths.py
+         ${PROJECT_SOURCE_DIR}/src)
+set_tests_properties(unit.code_size PROPERTIES LABELS unit COST 1)
