@@ -25,13 +25,15 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-bench: build
-	$(BUILD)/bench/bench_medial
-	$(BUILD)/bench/bench_fields
-	$(BUILD)/bench/bench_network
+# Runs every benchmark in bench/ and writes docs/benchmarks.md (generated: never edit it by hand).
+bench: configure
+	cmake --build $(BUILD) --target bench_medial bench_fields bench_network compare_gmsh -j $(JOBS)
+	python3 scripts/benchmarks.py $(BUILD)
 
-compare: build
-	$(BUILD)/bench/compare_gmsh
+# Runs only the Gmsh comparison: prints its table and replaces its section of docs/benchmarks.md.
+compare: configure
+	cmake --build $(BUILD) --target compare_gmsh -j $(JOBS)
+	python3 scripts/benchmarks.py --compare $(BUILD)
 
 clean:
 	rm -rf $(BUILD) out

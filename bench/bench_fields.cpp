@@ -1,6 +1,6 @@
-// Benchmarks of stages 3–4 (frames, cross fields, singularity lines) against the medial stage
-// on the same model (the bar: no more), and the scaling of one surface's cross-field
-// solve with its number of vertices (three sample spacings).
+// Benchmarks of stages 3–4 (frames, cross fields, singularity lines) beside the medial stage on
+// the same model, and the scaling of one surface's cross-field solve with its number of vertices
+// (three sample spacings).
 #include <benchmark/benchmark.h>
 
 #include "bench_models.h"

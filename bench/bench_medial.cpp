@@ -1,5 +1,7 @@
-// Benchmarks of stage 2: the whole medial stage against the bare CGAL Delaunay triangulation of
-// the same boundary samples (the bar: at most 2x), per model at default density.
+// Benchmarks of stage 2, per model at the default density: the whole medial stage, the medial
+// stage without re-meshing its sheets, and the bare CGAL Delaunay triangulation (the one its
+// Voronoi analysis starts from) of the boundary samples at the spacing the stage settles on,
+// with the number of those samples.
 #include <benchmark/benchmark.h>
 
 #include "bench_models.h"

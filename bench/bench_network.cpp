@@ -1,5 +1,5 @@
-// Benchmarks of stages 5–6 (streamlines, boundary lines, partition surfaces) against the
-// medial stage on the same model (the bar: tracing and surface building cost less).
+// Benchmarks of stages 5–6 (streamlines, boundary lines, partition surfaces) beside the medial
+// stage on the same model, with the number of traced pieces.
 #include <benchmark/benchmark.h>
 
 #include "bench_models.h"

@@ -1,8 +1,8 @@
 // The comparison a user would make: for each model, `medialhex run` against Gmsh's own automatic
 // all-hex route (a tetrahedral mesh with every tetrahedron subdivided into four hexes,
 // Mesh.SubdivisionAlgorithm = 2) at about the same number of hexes (its size rescaled until
-// the counts are close). Both meshes are measured
-// with medialhex's scaled Jacobian. Prints one Markdown table (run: `make compare`).
+// the counts are close). Both meshes are measured with medialhex's scaled Jacobian. Prints one
+// Markdown table, which `make bench` and `make compare` put into docs/benchmarks.md.
 #include <gmsh.h>
 
 #include <algorithm>
