@@ -17,7 +17,8 @@ models() {
   # parametrised variants the tests use
   printf '%s\n' builtin:long_prism:n=5 builtin:short_prism:n=5 builtin:long_prism:n=6 builtin:short_prism:n=6 \
     builtin:plate_holes:holes=1
-  find "$here/models/hexme" "$here/models/extra" -type f \( -name '*.step' -o -name '*.brep' \) | sort
+  # relative to the repository, so that snapshots of two checkouts compare
+  (cd "$here" && find models/hexme models/extra -type f \( -name '*.step' -o -name '*.brep' \) | sort)
 }
 
 normalise_report() {
@@ -46,10 +47,10 @@ run_one() {  # BINARY DIR MODEL
 
 snapshot() {
   local bin dir jobs
-  bin="$(realpath "$1")"; dir="$2"; jobs="${3:-2}"
+  bin="$(realpath "$1")"; dir="$(realpath -m "$2")"; jobs="${3:-2}"
   rm -rf "$dir/runs"; mkdir -p "$dir/runs"
   export -f run_one
-  models "$bin" | xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ "$bin" "$dir" {}
+  models "$bin" | (cd "$here" && xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ "$bin" "$dir" {})
   digest "$dir" > "$dir/digest.txt"
   echo "compare-outputs: $(grep -c . "$dir/digest.txt") files digested into $dir/digest.txt"
 }

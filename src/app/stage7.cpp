@@ -91,8 +91,10 @@ void run_routes(Run& run, const RouteInput& in, const Options& options, const Co
     throw StageError(why.substr(0, colon), why.substr(colon + 2));
   }
   if (chosen > 0)
-    ctx.info("stage 7: the " + routes.front().name + " route gave no mesh (" + results.front().reason + "); the " +
-             routes[chosen].name + " route meshed the solid");
+    ctx.info("stage 7: the " + routes[chosen].name + " route meshed the solid (" +
+             (outranked == 0 ? "better than the " + routes.front().name + " route's single block"
+                             : "the " + routes.front().name + " route: " + results.front().reason) +
+             ")");
   run.blocks = std::move(kept->blocks);
   run.mesh = std::move(kept->mesh);
   run.quality = kept->quality;

@@ -6,19 +6,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <set>
-#include <sstream>
 
 #include "network_support.h"
 
 using namespace mhx;
 using network::LineEnd;
-using test::Cached;
-using test::coincident_strips;
-using test::expect_streamlines_by_valence;
 using test::leaves;
-using test::singular_point;
 
 // Paper Fig. 26: the thin half-disc plate's two negative singularities, 3 streamlines each; one
 // separatrix joins them, the other four reach the boundary: the mid-surface is cut into three

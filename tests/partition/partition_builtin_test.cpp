@@ -3,21 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <map>
 #include <set>
-#include <sstream>
 
 #include "network_support.h"
 
 using namespace mhx;
 using network::LineEnd;
-using test::Cached;
-using test::coincident_strips;
-using test::expect_streamlines_by_valence;
 using test::leaves;
-using test::singular_point;
 
 // The open-border measure: a strip whose medial line is in the air is open along it; a second
 // strip from the same line to the other side closes that line; their end segments are open

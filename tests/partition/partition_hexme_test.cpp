@@ -3,21 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <map>
-#include <set>
-#include <sstream>
 
 #include "network_support.h"
 
 using namespace mhx;
 using network::LineEnd;
-using test::Cached;
 using test::coincident_strips;
-using test::expect_streamlines_by_valence;
-using test::leaves;
-using test::singular_point;
 
 // The generic HexMe models with curved faces close too: their partition surfaces end on the
 // boundary or on each other, and meet only along shared lines (docs/method.md, stage 6, lists

@@ -3,21 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <map>
-#include <set>
-#include <sstream>
 
 #include "network_support.h"
 
 using namespace mhx;
-using network::LineEnd;
-using test::Cached;
-using test::coincident_strips;
-using test::expect_streamlines_by_valence;
-using test::leaves;
-using test::singular_point;
 
 class PartitionOnEveryModel : public ::testing::TestWithParam<std::string> {};
 

@@ -2,22 +2,10 @@
 // bosses and the bracket too.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <map>
-#include <set>
-#include <sstream>
 
 #include "network_support.h"
 
 using namespace mhx;
-using network::LineEnd;
-using test::Cached;
-using test::coincident_strips;
-using test::expect_streamlines_by_valence;
-using test::leaves;
-using test::singular_point;
 
 class PartitionSeeds : public ::testing::TestWithParam<std::string> {};
 
