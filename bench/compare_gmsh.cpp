@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     const double ours_s = seconds_since(t0);
     const std::string name = input.rfind("builtin:", 0) == 0 ? input.substr(8) : std::filesystem::path(input).stem().string();
     if (!run.mesh) {
-      std::printf("| %s | stops: %s | | | | | |\n", name.c_str(), run.failure.c_str());
+      std::printf("| %s | stops: %s | | | | | |\n", name.c_str(), run.failure->what());
       continue;
     }
     Figures ours = measure(run.mesh->mesh);

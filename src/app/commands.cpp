@@ -76,10 +76,7 @@ nlohmann::json run_command(const std::string& input, const std::string& outdir, 
       std::ofstream(dir / "mesh.msh", std::ios::binary) << run.mesh->msh;
     }
   });
-  if (!run.failure.empty()) {
-    const auto colon = run.failure.find(':');
-    throw StageError(run.failure.substr(0, colon), run.failure.substr(colon + 2));
-  }
+  if (run.failure) throw *run.failure;
   return run.report;
 }
 

@@ -27,6 +27,7 @@ RouteResult failed(const StageError& e, RouteResult partial) {
   if (e.stage != "decompose" && e.stage != "hexmesh") throw e;
   partial.outcome = RouteOutcome::Failed;
   partial.reason = e.what();
+  partial.error = e;
   return partial;
 }
 
@@ -67,14 +68,14 @@ RouteResult split_and_mesh(const Run& medial, const geometry::FaceSet& cuts, con
 std::string why_partition_cannot_close(const partition::Partition& p, double diagonal) {
   if (const auto& ob = p.open; ob.length > 0) {
     std::ostringstream msg;
-    msg << "decompose: partition surface " << ob.worst_surface << " ends inside the solid (at " << ob.worst_at.x()
+    msg << "partition surface " << ob.worst_surface << " ends inside the solid (at " << ob.worst_at.x()
         << ", " << ob.worst_at.y() << ", " << ob.worst_at.z() << ", " << ob.worst / diagonal
         << " of the diagonal from the boundary and every other partition surface; " << ob.length / diagonal
         << " diagonals of partition border end so), so the partition surfaces cannot close the regions; not split";
     return msg.str();
   }
   if (const auto& x = p.crossings; !x.empty())
-    return "decompose: partition surfaces " + std::to_string(x.front().first) + " and " +
+    return "partition surfaces " + std::to_string(x.front().first) + " and " +
            std::to_string(x.front().second) + " cross without sharing a line (" + std::to_string(x.size()) +
            " such pairs), so the regions they cut are not blocks; not split";
   return {};
@@ -85,8 +86,7 @@ RouteResult medial_split(const RouteInput& in, const Options& options, const Con
   if (options.skip_open_partitions && in.partition) {
     const auto t = std::chrono::steady_clock::now();
     if (std::string why = why_partition_cannot_close(*in.partition, in.run.boundary.diagonal); !why.empty()) {
-      RouteResult out;
-      out.reason = std::move(why);
+      RouteResult out = failed(StageError("decompose", why), {});
       out.split_s = seconds_since(t);
       return out;
     }
@@ -103,7 +103,10 @@ RouteResult one_block(const RouteInput& in, const Options& options, const Contex
   RouteResult out = split_and_mesh(in.run, geometry::FaceSet{}, uncut, ctx);
   out.regions.reset();  // the uncut solid's region is not the one to look at
   if (!out.mesh) {
-    if (out.reason.rfind("decompose: ", 0) == 0) out.outcome = RouteOutcome::NotApplicable;
+    if (out.error && out.error->stage == "decompose") {  // the uncut solid is no block: not of its kind
+      out.outcome = RouteOutcome::NotApplicable;
+      out.error.reset();
+    }
     return out;
   }
   const auto& q = out.mesh->quality;
@@ -111,9 +114,9 @@ RouteResult one_block(const RouteInput& in, const Options& options, const Contex
     out.reason = "the uncut solid is " + std::to_string(out.mesh->blocks.blocks.size()) + " regions";
     out.outcome = RouteOutcome::NotApplicable;
   } else if (q.inverted > 0 || q.nonconformal_faces > 0) {
-    out.reason = "hexmesh: " + std::to_string(q.inverted) + " inverted hexes and " +
-                 std::to_string(q.nonconformal_faces) + " non-conformal faces";
-    out.outcome = RouteOutcome::Failed;
+    const StageError bad("hexmesh", std::to_string(q.inverted) + " inverted hexes and " +
+                                        std::to_string(q.nonconformal_faces) + " non-conformal faces");
+    out = failed(bad, std::move(out));
   } else {
     out.mesh->details = {{"kind", decompose::to_string(out.mesh->blocks.blocks[0].kind)}};
     return out;

@@ -10,6 +10,7 @@
 
 #include "app/run.h"
 #include "core/context.h"
+#include "core/error.h"
 
 namespace mhx::app {
 
@@ -31,7 +32,8 @@ struct RouteMesh {
 /// What trying one route gave: a mesh (`outcome` Meshed), or the reason there is none.
 struct RouteResult {
   RouteOutcome outcome = RouteOutcome::Failed;
-  std::string reason;  ///< "stage: message" for a failure, plain text when it does not apply
+  std::string reason;               ///< why there is no mesh, as the report says it
+  std::optional<StageError> error;  ///< the failure (outcome Failed), with its stage
   std::optional<RouteMesh> mesh;
   /// The regions of a split that gave no blocks, to be looked at (the first route's are written).
   std::optional<decompose::Decomposition> regions;

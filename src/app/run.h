@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "crossfield/cross_field.h"
 #include "decompose/decompose.h"
 #include "frames/medial_frames.h"
@@ -92,7 +93,7 @@ struct Run {
   decompose::Decomposition blocks;
   std::optional<hexmesh::BlockMesh> mesh;  ///< empty when stage 7 stopped (kept when only its checks failed)
   hexmesh::MeshQuality quality;
-  std::string failure;  ///< why stage 7 stopped ("stage: message"); empty when it did not
+  std::optional<StageError> failure;  ///< why stage 7 stopped; none when it did not
 };
 
 }  // namespace mhx::app

@@ -86,9 +86,7 @@ void run_routes(Run& run, const RouteInput& in, const Options& options, const Co
   report_routes(routes, results, attempt_of, chosen, outranked, kept, r);
   if (!kept) {
     if (results.front().regions) run.blocks = std::move(*results.front().regions);
-    const std::string& why = results.front().reason;
-    const auto colon = why.find(':');
-    throw StageError(why.substr(0, colon), why.substr(colon + 2));
+    throw *results.front().error;  // the first route is never "not applicable": it failed
   }
   if (chosen > 0)
     ctx.info("stage 7: the " + routes[chosen].name + " route meshed the solid (" +
@@ -164,8 +162,8 @@ void add_blocks(Run& run, const Options& options, const Context& ctx) {
     r["time"]["quality_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_quality).count();
   } catch (const StageError& e) {
     if (e.stage != "hexmesh" || !r.contains("hex")) run.mesh.reset();  // a bad mesh is kept to be looked at
-    run.failure = e.what();
-    r["error"] = run.failure;
+    run.failure = e;
+    r["error"] = e.what();
   }
   r["routes"] = routes_report(run.routes);
 }

@@ -30,7 +30,7 @@ using test::pipeline_run;
 // the sweep route does.
 TEST(HexMeshSweepRoute, FlipPrismIsOneSweptBlockAfterTheMedialRouteFails) {
   const auto& run = pipeline_run("builtin:flip_prism");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   const auto& r = run.report;
   EXPECT_EQ(r.at("route"), "medial, then one block");
   EXPECT_NE(r.at("one_block").at("because").get<std::string>().find("is not a block"), std::string::npos);
@@ -53,7 +53,7 @@ TEST(HexMeshSweepRoute, FlipPrismIsOneSweptBlockAfterTheMedialRouteFails) {
 // four quadrilateral blocks, each one layer of hexes through the thickness at the default size.
 TEST(HexMeshPaperCases, HalfDiscIsFourMappedBlocks) {
   const auto& run = pipeline_run("builtin:half_disc");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   EXPECT_EQ(run.blocks.blocks.size(), 4u);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 4);
   EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
@@ -65,7 +65,7 @@ TEST(HexMeshPaperCases, HalfDiscIsFourMappedBlocks) {
 // block; the paper's hand-made blocks gave 0.68 / 0.97.
 TEST(HexMeshPaperCases, PlateWithHolesIsMappedBlocksAtThePapersQuality) {
   const auto& run = pipeline_run("builtin:plate_holes");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   const auto& sing = run.singularities;
   EXPECT_EQ(sing.positive, 6);
   EXPECT_EQ(sing.negative, 2);
@@ -80,7 +80,7 @@ TEST(HexMeshPaperCases, PlateWithHolesIsMappedBlocksAtThePapersQuality) {
 // from each runs to the rim: five blocks, none a lens between two copies of one separatrix.
 TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
   const auto& run = pipeline_run("builtin:disc");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   EXPECT_EQ(run.singularities.lines.size(), 4u);
   EXPECT_EQ(run.blocks.blocks.size(), 5u);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 5);
@@ -103,7 +103,7 @@ TEST(HexMeshPaperCases, DiscIsACentralBlockAndFourAround) {
 // boss end where the boss's own do) and keeps the solid's volume.
 TEST(HexMeshPaperCases, RoundBossIsMappedBlocksByTheMedialRoute) {
   const auto& run = pipeline_run("builtin:plate_cyl_boss", false);
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   ASSERT_TRUE(run.mesh.has_value());
   const auto& d = run.blocks;
   EXPECT_EQ(d.count(decompose::BlockKind::Mappable), static_cast<int>(d.blocks.size()));

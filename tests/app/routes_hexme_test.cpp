@@ -30,7 +30,7 @@ using test::pipeline_run;
 // the cube, and the report keeps why the first route failed.
 TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
   const auto& run = pipeline_run(test::model_path("hexme/s07o_notch.step"));
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   const auto& r = run.report;
   EXPECT_EQ(r.at("route"), "medial, then sweep");
   EXPECT_EQ(r.at("sweep").at("because").get<std::string>().rfind("hexmesh: ", 0), 0u) << r.at("sweep").at("because");
@@ -47,14 +47,14 @@ TEST(HexMeshSweepRoute, NotchedCubeIsSweptAfterTheMedialRouteFails) {
 // single block's layers follow the arch with worse angles). On the box the single block wins.
 TEST(HexMeshSweepRoute, OneMedialBlockGivesWayToABetterSweep) {
   const auto& run = pipeline_run(test::model_path("hexme/s09o_bridge.step"));
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   const auto& r = run.report;
   EXPECT_EQ(r.at("partition").at("surfaces"), 0);
   EXPECT_EQ(r.at("route"), "medial, then sweep");
   EXPECT_NE(r.at("sweep").at("because").get<std::string>().find("single block meshes worse"), std::string::npos);
   EXPECT_GT(run.quality.min_scaled_jacobian, 0.7);
   const auto& box = pipeline_run("builtin:box");
-  ASSERT_TRUE(box.failure.empty()) << box.failure;
+  ASSERT_FALSE(box.failure) << box.failure->what();
   EXPECT_EQ(box.report.at("route"), "medial");
   EXPECT_EQ(box.report.at("sweep").at("why_not"), "the medial route's single block meshes better");
   EXPECT_GT(box.quality.min_scaled_jacobian, 0.999);
@@ -67,7 +67,7 @@ TEST(HexMeshSweepRoute, OneMedialBlockGivesWayToABetterSweep) {
 TEST(HexMeshCornerRoute, PolyhedraAreOneBlockPerCorner) {
   for (const char* m : {"hexme/s04o_tetrahedron.step", "hexme/s06o_dodecahedron.step"}) {
     const auto& run = pipeline_run(test::model_path(m));
-    ASSERT_TRUE(run.failure.empty()) << m << ": " << run.failure;
+    ASSERT_FALSE(run.failure) << m << ": " << run.failure->what();
     const auto& r = run.report;
     EXPECT_EQ(r.at("route"), "medial, then corner blocks") << m;
     EXPECT_NE(r.at("sweep").at("why_not").get<std::string>().find("nor is it one sweep"), std::string::npos) << m;
@@ -97,15 +97,17 @@ TEST(HexMeshCornerRoute, PolyhedraAreOneBlockPerCorner) {
 TEST(Stage7, RunsWithoutAMeshNameTheStage) {
   for (const char* model : {"s04o_tetrahedron.step", "s05o_cube_sphere.step", "s14o_cube_corner_sub_sphere.step"}) {
     const auto& run = pipeline_run(test::model_path(std::string("hexme/") + model), false);
-    if (run.failure.empty()) {
+    if (!run.failure) {
       ASSERT_TRUE(run.mesh.has_value()) << model;
       EXPECT_EQ(run.quality.inverted + run.quality.nonconformal_faces, 0) << model;
       continue;
     }
-    EXPECT_TRUE(run.failure.rfind("decompose: ", 0) == 0 || run.failure.rfind("hexmesh: ", 0) == 0) << run.failure;
-    EXPECT_EQ(run.report.at("error"), run.failure);
+    const std::string what = run.failure->what();
+    EXPECT_TRUE(run.failure->stage == "decompose" || run.failure->stage == "hexmesh") << what;
+    EXPECT_EQ(what.rfind(run.failure->stage + ": ", 0), 0u) << what;
+    EXPECT_EQ(run.report.at("error"), what);
     ASSERT_FALSE(run.routes.empty());
-    EXPECT_EQ(run.routes.front().reason, run.failure);
+    EXPECT_EQ(run.routes.front().reason, what);
     if (run.mesh) {  // a mesh kept to be looked at must be one the checks reject
       EXPECT_GT(run.quality.inverted + run.quality.nonconformal_faces, 0) << model;
     }

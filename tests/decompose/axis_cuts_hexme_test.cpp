@@ -45,7 +45,7 @@ void expect_block_volumes(const app::Run& run, std::vector<double> expected, dou
 // four pieces between the extended cylinder and the cube's sides, split at its vertical edges.
 TEST(HexMeshAxisOGrid, CubeWithBossIsFourteenBlocksOfKnownVolumes) {
   const auto& run = pipeline_run(test::model_path("hexme/s11o_cube_cyl.step"));
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   EXPECT_FALSE(run.medial_route);
   EXPECT_TRUE(run.network.streamlines.empty()) << "stages 3-6 did not run";
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 14);
@@ -62,7 +62,7 @@ TEST(HexMeshAxisOGrid, CubeWithBossIsFourteenBlocksOfKnownVolumes) {
 // ring sectors in the thin part, the column and two rings of four in the thick one.
 TEST(HexMeshAxisOGrid, SteppedShaftSharesOneColumn) {
   const auto& run = pipeline_run(test::model_path("extra/stepped_shaft.brep"));
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   EXPECT_FALSE(run.medial_route);
   EXPECT_EQ(run.blocks.count(decompose::BlockKind::Mappable), 14);
   const double pi = std::numbers::pi, side = 3;  // the column's side: half the smaller radius, twice
@@ -76,7 +76,7 @@ TEST(HexMeshAxisOGrid, SteppedShaftSharesOneColumn) {
 // HexMe s15o, a cylinder of radius 10 and length 30: the classic five-block O-grid.
 TEST(HexMeshAxisOGrid, CylinderIsTheFiveBlockOGrid) {
   const auto& run = pipeline_run(test::model_path("hexme/s15o_cylinder.step"));
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   EXPECT_FALSE(run.medial_route);
   const double pi = std::numbers::pi, r = 10, side = 10, h = 30;
   const double ring = (pi * r * r - side * side) / 4 * h;

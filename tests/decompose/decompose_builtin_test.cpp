@@ -71,7 +71,7 @@ TEST(CornerCuts, BoxIsEightOctantsAndOthersSayWhyNot) {
 // meets the paper's bar for this part (0.69 / 0.94).
 TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
   const auto& run = pipeline_run("builtin:block_hole");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   // The hole is centred: the four ring blocks are congruent, and so are the four corner boxes
   // (to the few 1e-3 their triangulations' volumes differ by).
   const std::vector<double> v = mapped_o_grid_volumes(run, 8, 12);
@@ -88,7 +88,7 @@ TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
 // hole) make four ring sectors, meshed with no hex worse than 0.9.
 TEST(HexMeshHoleCuts, RoundPlateWithOneHoleIsFourRingSectors) {
   const auto& run = pipeline_run("builtin:plate_holes:holes=1");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   const std::vector<double> v = mapped_o_grid_volumes(run, 4, 4);
   ASSERT_FALSE(v.empty());
   EXPECT_LT(v.back() - v.front(), 3e-3 * v.back()) << "four congruent sectors";
@@ -99,11 +99,11 @@ TEST(HexMeshHoleCuts, RoundPlateWithOneHoleIsFourRingSectors) {
 // pieces under the boss's side planes, and the boss), all with unit scaled Jacobian.
 TEST(HexMeshConcaveCuts, LBracketAndBossAreBoxes) {
   const auto& l = pipeline_run("builtin:l_bracket");
-  ASSERT_TRUE(l.failure.empty()) << l.failure;
+  ASSERT_FALSE(l.failure) << l.failure->what();
   EXPECT_EQ(l.blocks.blocks.size(), 3u);
   EXPECT_NEAR(l.quality.min_scaled_jacobian, 1.0, 1e-9);
   const auto& p = pipeline_run("builtin:plate_boss");
-  ASSERT_TRUE(p.failure.empty()) << p.failure;
+  ASSERT_FALSE(p.failure) << p.failure->what();
   EXPECT_EQ(p.blocks.blocks.size(), 10u);
   EXPECT_NEAR(p.quality.min_scaled_jacobian, 1.0, 1e-9);
 }

@@ -28,7 +28,7 @@ using test::pipeline_run;
 // the corners and brings the mean over the paper's 0.94.
 TEST(HexMeshSmoothing, LongPrismMeetsTheAverageBar) {
   const auto& run = pipeline_run("builtin:long_prism");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   const auto& st = run.mesh->smoothing;
   EXPECT_GT(st.moves, 0);
   EXPECT_LT(st.avg_before, 0.94);
@@ -40,7 +40,7 @@ TEST(HexMeshSmoothing, LongPrismMeetsTheAverageBar) {
 // four-curve faces: same counts, same quality.
 TEST(HexMeshMeshers, StructuredAndGmshAgreeOnTheLBracket) {
   const auto& run = pipeline_run("builtin:l_bracket");
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   hexmesh::HexMeshParams p;
   p.mesher = hexmesh::Mesher::Gmsh;
   const auto g = hexmesh::mesh_blocks(run.blocks, run.boundary.diagonal, p);

@@ -69,7 +69,7 @@ class HexMeshOnModel : public ::testing::TestWithParam<Case> {};
 TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
   const auto& c = GetParam();
   const auto& run = pipeline_run(c.input);
-  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  ASSERT_FALSE(run.failure) << run.failure->what();
   ASSERT_TRUE(run.mesh.has_value());
   const auto& d = run.blocks;
   EXPECT_EQ(d.count(decompose::BlockKind::Other), 0);
