@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <ostream>
+#include <vector>
 
 namespace mhx {
 
@@ -25,9 +26,27 @@ using MedialSurfaceId = Id<struct MSurfTag>;    ///< a medial surface (sheet)
 using MedialEdgeId = Id<struct MEdgeTag>;       ///< a medial edge (seam)
 using MedialVertexId = Id<struct MVertTag>;     ///< a medial vertex (junction)
 using BlockId = Id<struct BlockTag>;            ///< a region of the block decomposition
+using GeneratorId = Id<struct GenTag>;          ///< a generator of the medial object (medial::MedialObject::generators)
 using SingularityId = Id<struct SingTag>;       ///< a singularity line (network::Singularities::lines)
 using PieceId = Id<struct PieceTag>;            ///< a streamline piece (network::LineNetwork::streamlines)
 using PartitionId = Id<struct PartitionTag>;    ///< a partition surface
+
+/// \brief The plain indices of a list of ids, and the ids of a list of indices (for code that
+/// works on index sets, at the boundary of a typed data model).
+template <class Tag>
+std::vector<std::int32_t> values(const std::vector<Id<Tag>>& ids) {
+  std::vector<std::int32_t> out;
+  out.reserve(ids.size());
+  for (const Id<Tag> id : ids) out.push_back(id.value);
+  return out;
+}
+template <class IdType>
+std::vector<IdType> ids_of(const std::vector<std::int32_t>& values) {
+  std::vector<IdType> out;
+  out.reserve(values.size());
+  for (const std::int32_t v : values) out.emplace_back(v);
+  return out;
+}
 
 /// \brief An id prints as its index (-1 for none).
 template <class Tag>

@@ -35,8 +35,8 @@ Grid medial_surfaces_grid(const medial::MedialObject& mo) {
     for (const auto& t : surf.triangles) {
       g.add_cell(VtkCell::Triangle, {base + t[0], base + t[1], base + t[2]});
       sid.values.push_back(static_cast<double>(s));
-      ga.values.push_back(surf.generators[0]);
-      gb.values.push_back(surf.generators[1]);
+      ga.values.push_back(surf.generators[0].value);
+      gb.values.push_back(surf.generators[1].value);
     }
   }
   g.point_data = {radius};

@@ -77,7 +77,8 @@ bool one_contact(const Refined& b, int ga, int gb, const GeneratorSet& gens, con
   }
   return false;
 }
-bool includes(const std::vector<int>& big, const std::vector<int>& small) {
+template <class T>
+bool includes(const std::vector<T>& big, const std::vector<T>& small) {
   return std::includes(big.begin(), big.end(), small.begin(), small.end());
 }
 
@@ -125,9 +126,11 @@ namespace {
 using Balls = std::vector<Refined>;
 using SheetTriangles = std::map<std::pair<int, int>, std::vector<std::array<int, 3>>>;
 
-/// Inserts g into the sorted list unless it is there.
-void insert_sorted(std::vector<int>& sorted, int g) {
-  if (!contains(sorted, g)) sorted.insert(std::upper_bound(sorted.begin(), sorted.end(), g), g);
+/// Inserts generator g into the sorted list unless it is there.
+void insert_sorted(std::vector<GeneratorId>& sorted, int g) {
+  const GeneratorId id(g);
+  if (std::find(sorted.begin(), sorted.end(), id) == sorted.end())
+    sorted.insert(std::upper_bound(sorted.begin(), sorted.end(), id), id);
 }
 
 /// Per Voronoi ball: the medial point it became, and the medial vertex of its cluster (-1: none).
@@ -162,10 +165,10 @@ BallPoints cluster_junctions(MedialObject& mo, const Balls& balls, double merge)
 /// medial vertex once with all the generators its balls touched.
 void resolve_junctions(MedialObject& mo, const Refiner& refiner) {
   for (auto& mv : mo.vertices) {
-    const Refined b = refiner.refine(mo.points[mv.point].position, mv.generators);
+    const Refined b = refiner.refine(mo.points[mv.point].position, values(mv.generators));
     if (!b.valid || b.rank < 3) continue;
     mo.points[mv.point] = to_point(b);
-    mv.generators = generators_of(b);
+    mv.generators = ids_of<GeneratorId>(generators_of(b));
     for (int g : b.merged) insert_sorted(mv.generators, g);
   }
 }
@@ -231,7 +234,7 @@ void build_seams(MedialObject& mo, const Balls& balls, const BallPoints& bp, dou
   for (auto& [gset, ids] : seam_groups) {
     for (auto& [root, pts] : seam_components(balls, ids, bp, link)) {
       MedialEdge me;
-      me.generators = gset;
+      me.generators = ids_of<GeneratorId>(gset);
       std::vector<int> ordered = order_along_curve(pts, mo.points);
       // Keep points at least h/3 apart along the curve.
       for (int p : ordered)
@@ -267,7 +270,7 @@ std::vector<int> link_seams(MedialObject& mo, const Balls& balls, const BallPoin
   }
   for (size_t i = 0; i < balls.size(); ++i)  // seam points dropped by decimation still belong to their edge
     if (point_edge[bp.point[i]] < 0 && balls[i].contacts.size() >= 3) {
-      const auto g = generators_of(balls[i]);
+      const auto g = ids_of<GeneratorId>(generators_of(balls[i]));
       for (size_t e = 0; e < mo.edges.size(); ++e)
         if (mo.edges[e].generators == g) point_edge[bp.point[i]] = static_cast<int>(e);
     }
@@ -351,7 +354,7 @@ std::map<int, std::vector<int>> sheet_components(const MedialObject& mo, const s
 MedialSurface make_sheet(const MedialObject& mo, std::pair<int, int> pair, const std::vector<std::array<int, 3>>& tris,
                          const std::vector<int>& list, const std::vector<int>& point_edge, std::vector<int>& local) {
   MedialSurface s;
-  s.generators = {pair.first, pair.second};
+  s.generators = {GeneratorId(pair.first), GeneratorId(pair.second)};
   std::set<EntityRef> ents;
   std::set<int> edges;
   for (int t : list) {

@@ -34,7 +34,7 @@ struct Generator {
 
 /// \brief A medial surface (sheet): the centres of balls touching two generators.
 struct MedialSurface {
-  std::array<int, 2> generators{-1, -1};        ///< indices into MedialObject::generators
+  std::array<GeneratorId, 2> generators{};      ///< its two generators
   std::vector<int> points;                      ///< #V indices into MedialObject::points
   std::vector<std::array<int, 3>> triangles;    ///< #T triangles, indices into `points` (local)
   std::vector<EntityRef> boundary_entities;     ///< faces/edges/vertices its balls touch, sorted
@@ -45,7 +45,7 @@ struct MedialSurface {
 
 /// \brief A medial edge (seam): centres of balls touching three or more generators.
 struct MedialEdge {
-  std::vector<int> generators;                  ///< sorted generator indices (≥ 3)
+  std::vector<GeneratorId> generators;          ///< sorted (≥ 3)
   std::vector<int> polyline;                    ///< ordered indices into MedialObject::points
   std::array<MedialVertexId, 2> ends;           ///< medial vertex at each end (invalid: ends on the boundary)
   std::vector<MedialSurfaceId> surfaces;        ///< sheets meeting along it
@@ -55,7 +55,7 @@ struct MedialEdge {
 /// \brief A medial vertex (junction): a ball touching four or more generators.
 struct MedialVertex {
   int point = -1;                               ///< index into MedialObject::points
-  std::vector<int> generators;                  ///< sorted generator indices (≥ 4)
+  std::vector<GeneratorId> generators;          ///< sorted (≥ 4)
   std::vector<MedialEdgeId> edges;              ///< medial edges ending here
 };
 

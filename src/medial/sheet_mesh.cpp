@@ -315,9 +315,9 @@ Eigen::Vector2d junction_centre(const FaceWork& fw, const std::array<int, 3>& v,
   const Eigen::Vector2d centroid = centre;
   double best = 1e300;
   for (const auto& mv : fw.mo.vertices) {
-    if (!std::binary_search(mv.generators.begin(), mv.generators.end(), fw.ga)) continue;
+    if (!std::binary_search(mv.generators.begin(), mv.generators.end(), GeneratorId(fw.ga))) continue;
     bool all = true;
-    for (int lab : l) all = all && std::binary_search(mv.generators.begin(), mv.generators.end(), lab);
+    for (int lab : l) all = all && std::binary_search(mv.generators.begin(), mv.generators.end(), GeneratorId(lab));
     if (!all) continue;
     const auto f = fw.chart.to2d(fw.refiners.front()->exact(), fw.mo.points[mv.point].position);
     if (!f) continue;
@@ -444,7 +444,7 @@ std::map<int, std::vector<Triangle>> triangle_components(size_t n, const std::ve
 /// One re-meshed sheet per component of area at least h²/2, bordered by `edges`, its points
 /// the lifted ones it uses, appended to `new_points` (numbered from `base` in mo.points).
 std::vector<MedialSurface> sheet_parts(const std::map<int, std::vector<Triangle>>& parts,
-                                       const std::vector<MedialPoint>& lifted, const std::array<int, 2>& generators,
+                                       const std::vector<MedialPoint>& lifted, const std::array<GeneratorId, 2>& generators,
                                        const std::set<MedialEdgeId>& edges, int base, double h,
                                        std::vector<MedialPoint>& new_points) {
   std::vector<MedialSurface> made;
@@ -494,7 +494,7 @@ void remesh_sheet(MedialObject& mo, const FaceWork& fw, int label, const std::ve
   if (mesh_priority(mo, fw.model, label) < mine) return;  // meshed from the other face
   // Assemble: weld equal 2D points, fan-split polygons, lift every vertex exactly.
   MedialSurface s;
-  s.generators = {pair.first, pair.second};
+  s.generators = {GeneratorId(pair.first), GeneratorId(pair.second)};
   // Orient from generators[0] towards [1].
   const bool flip = (pair.first == fw.ga) != fw.chart.reversed();
   std::vector<Eigen::Vector2d> pts;
@@ -613,7 +613,7 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
   // Sheets the Voronoi pass found, by generator pair.
   SheetsByPair by_pair;
   for (size_t s = 0; s < mo.surfaces.size(); ++s)
-    by_pair[{mo.surfaces[s].generators[0], mo.surfaces[s].generators[1]}].push_back(static_cast<int>(s));
+    by_pair[{mo.surfaces[s].generators[0].value, mo.surfaces[s].generators[1].value}].push_back(static_cast<int>(s));
   Remeshed re;
   re.drop.assign(mo.surfaces.size(), 0);
   // Each face that meshes some sheet of its own (see mesh_priority): its chart and its quality

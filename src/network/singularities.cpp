@@ -160,9 +160,9 @@ Vec3 triangle_centroid(const medial::MedialObject& mo, const medial::MedialSurfa
 std::vector<int> trusted_singular_triangles(Singularities& out, const medial::MedialObject& mo,
                                             const crossfield::SurfaceCrossField& f, MedialSurfaceId sid) {
   const auto& s = mo.surfaces[sid.index()];
-  const bool face_face = s.generators[0] >= 0 && s.generators[1] >= 0 &&
-                         mo.generators[s.generators[0]].kind == EntityKind::Face &&
-                         mo.generators[s.generators[1]].kind == EntityKind::Face;
+  const bool face_face = s.generators[0].valid() && s.generators[1].valid() &&
+                         mo.generators[s.generators[0].index()].kind == EntityKind::Face &&
+                         mo.generators[s.generators[1].index()].kind == EntityKind::Face;
   std::vector<int> singular;
   for (size_t t = 0; t < s.triangles.size(); ++t) {
     if (f.index[t] == 0) continue;
@@ -244,8 +244,8 @@ void add_region_line(Singularities& out, const medial::MedialObject& mo, const c
     ++out.border_points;
     return;
   }
-  const auto fa = foot_on_generator(mo.generators[s.generators[0]], exact, c);
-  const auto fb = foot_on_generator(mo.generators[s.generators[1]], exact, c);
+  const auto fa = foot_on_generator(mo.generators[s.generators[0].index()], exact, c);
+  const auto fb = foot_on_generator(mo.generators[s.generators[1].index()], exact, c);
   SingularityLine line;
   line.type = SingularityType::Type2;
   line.index = index;
@@ -377,7 +377,7 @@ void add_entering_lines(Singularities& out, const medial::MedialObject& mo, cons
       if (g1 == gen_of.end() || g2 == gen_of.end()) continue;
       for (MedialSurfaceId sid : e.surfaces) {
         const auto& s = mo.surfaces[sid.index()];
-        const std::set<int> want{g1->second, g2->second}, have{s.generators[0], s.generators[1]};
+        const std::set<int> want{g1->second, g2->second}, have{s.generators[0].value, s.generators[1].value};
         if (want != have || !field.surfaces[sid.index()].failure.empty()) continue;
         add_entering_line(out, mo, field, model, params, ei, sid, change, gb);
       }

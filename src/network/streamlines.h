@@ -46,7 +46,7 @@ struct Streamline {
   MedialSurfaceId surface;         ///< the surface it runs on
   std::vector<Vec3> polyline;      ///< ≥ 1 points on the surface, from its start
   std::vector<double> radius;      ///< ball radius at each point
-  std::vector<int> associated;     ///< generator indices its partition surface runs to (paper's t_v × t ≈ n)
+  std::vector<GeneratorId> associated;  ///< generators its partition surface runs to, sorted (paper's t_v × t ≈ n)
   LineEnd end = LineEnd::Open;
   int end_target = -1;             ///< see LineEnd
   std::vector<PieceId> children;   ///< pieces continuing it (end == MedialEdge)
@@ -135,15 +135,15 @@ struct LineNetwork {
   int fallback_seeds = 0;
   /// Per singularity line: the partition id of each of its touching generators (Type-1 lines
   /// carried by a medial edge: the partition surface from the line towards that generator).
-  std::vector<std::vector<std::pair<int, int>>> line_partitions;  ///< (generator, partition)
+  std::vector<std::vector<std::pair<GeneratorId, PartitionId>>> line_partitions;
   /// Pieces given their sheet's other generator by the closer (see trace_network): (piece,
   /// generator). Their continuations across seams carry that generator on.
-  std::vector<std::pair<int, int>> closed;
+  std::vector<std::pair<PieceId, GeneratorId>> closed;
 };
 
 /// \brief Given the network traced so far, the pieces whose partition surface would end at
 /// their medial line, each with the generator that closes it (partition::closing_generators).
-using Closer = std::function<std::vector<std::pair<int, int>>(const LineNetwork&)>;
+using Closer = std::function<std::vector<std::pair<PieceId, GeneratorId>>(const LineNetwork&)>;
 
 /// \brief Traces the streamlines of every singularity line.
 LineNetwork trace_network(const medial::MedialObject& mo, const crossfield::CrossField& field,

@@ -59,10 +59,11 @@ LineNetwork Tracer::run() {
     const auto closings = closer_(net_);
     given_.clear();
     for (const bool along : {false, true})
-      for (const auto& [piece, g] : closings) {
+      for (const auto& [piece_id, g_id] : closings) {
+        const int piece = piece_id.value, g = g_id.value;
         if (net_.streamlines[piece].along_seam != along || (along && given_.count(piece))) continue;
         if (!add_generator(net_.streamlines[piece].associated, g)) continue;
-        net_.closed.emplace_back(piece, g);
+        net_.closed.emplace_back(piece_id, g_id);
         if (net_.streamlines[piece].end == LineEnd::MedialEdge) carry_on(piece, g);
       }
     if (net_.streamlines.size() == first) break;
@@ -87,13 +88,13 @@ std::optional<Vec3> Tracer::touch_to(int g, const Vec3& x) const {
 }
 
 void Tracer::add_smooth_generators(MedialSurfaceId s, const Vec3& x, const Vec3& d, const Vec3& n,
-                                   std::vector<int>& have) {
+                                   std::vector<GeneratorId>& have) {
   for (int g : generators(s)) {
-    if (g < 0 || std::find(have.begin(), have.end(), g) != have.end()) continue;
+    if (g < 0 || std::find(have.begin(), have.end(), GeneratorId(g)) != have.end()) continue;
     const auto t = touch_to(g, x);
     if (!t || t->norm() == 0) continue;
     const Vec3 c = t->cross(d);
-    if (c.norm() > 1e-9 * t->norm() && std::abs(c.normalized().dot(n)) > std::cos(20 * kPi / 180)) have.push_back(g);
+    if (c.norm() > 1e-9 * t->norm() && std::abs(c.normalized().dot(n)) > std::cos(20 * kPi / 180)) have.emplace_back(g);
   }
   std::sort(have.begin(), have.end());
 }

@@ -26,9 +26,10 @@ namespace mhx::network::detail {
 constexpr double kPi = 3.14159265358979323846;
 
 /// Adds g to the generator list v (in order); false if it was there already.
-inline bool add_generator(std::vector<int>& v, int g) {
-  if (std::count(v.begin(), v.end(), g)) return false;
-  v.insert(std::upper_bound(v.begin(), v.end(), g), g);
+inline bool add_generator(std::vector<GeneratorId>& v, int g) {
+  const GeneratorId id(g);
+  if (std::count(v.begin(), v.end(), id)) return false;
+  v.insert(std::upper_bound(v.begin(), v.end(), id), id);
   return true;
 }
 
@@ -109,14 +110,18 @@ class Tracer {
 
   const SurfaceMesh& mesh(MedialSurfaceId s);
 
-  std::array<int, 2> generators(MedialSurfaceId s) const { return mo_.surfaces[s.index()].generators; }
+  std::array<int, 2> generators(MedialSurfaceId s) const {
+    const auto& g = mo_.surfaces[s.index()].generators;
+    return {g[0].value, g[1].value};
+  }
 
   /// The touching vector from x to generator g (exact foot; nullopt if it has none).
   std::optional<Vec3> touch_to(int g, const Vec3& x) const;
 
   /// Generators of surface s other than those in `have`, whose touching vector t at x keeps
   /// the partition surface of normal n smooth (t × d ∥ n).
-  void add_smooth_generators(MedialSurfaceId s, const Vec3& x, const Vec3& d, const Vec3& n, std::vector<int>& have);
+  void add_smooth_generators(MedialSurfaceId s, const Vec3& x, const Vec3& d, const Vec3& n,
+                             std::vector<GeneratorId>& have);
 
   /// Whether generator e is a concave edge or corner of a face of generator f.
   bool bounds(int e, int f) const;

@@ -11,7 +11,7 @@ void Tracer::snap_to_seams() {
     auto& sl = net_.streamlines[i];
     if (!sl.along_seam || sl.parent.value < 0) continue;
     const auto gs = generators(sl.surface);
-    if (std::all_of(sl.associated.begin(), sl.associated.end(), [&](int g) { return g == gs[0] || g == gs[1]; }))
+    if (std::all_of(sl.associated.begin(), sl.associated.end(), [&](GeneratorId g) { return g.value == gs[0] || g.value == gs[1]; }))
       continue;
     const int e = net_.streamlines[sl.parent.value].end_target;
     if (e < 0 || net_.streamlines[sl.parent.value].end != LineEnd::MedialEdge) continue;
@@ -205,7 +205,7 @@ Tracer::Across Tracer::continue_across(int piece, MedialSurfaceId s2, const Seam
     // The trace has nowhere to go on: a dangling end of the network.
     const int id = new_piece(net_.streamlines[piece].singularity.value, piece, s2);
     net_.streamlines[piece].children.push_back(PieceId(id));
-    net_.streamlines[id].associated = shared;
+    net_.streamlines[id].associated = ids_of<GeneratorId>(shared);
     push_point_raw(id, c.x, c.r);
     net_.streamlines[id].end = LineEnd::Open;
     net_.streamlines[id].why = "continues into a surface without a cross field";
@@ -243,7 +243,7 @@ Tracer::Across Tracer::continue_across(int piece, MedialSurfaceId s2, const Seam
   }
   const int id = new_piece(net_.streamlines[piece].singularity.value, piece, s2);
   net_.streamlines[piece].children.push_back(PieceId(id));
-  net_.streamlines[id].associated = shared;
+  net_.streamlines[id].associated = ids_of<GeneratorId>(shared);
   net_.streamlines[id].along_seam = along;
   if (!along && np.norm() > 0) add_smooth_generators(s2, p2.x, d2, np, net_.streamlines[id].associated);
   crossings_[s2.value].push_back({p2.x, id, net_.streamlines[piece].end_target});
@@ -273,7 +273,7 @@ void Tracer::finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir,
   std::vector<MedialSurfaceId> next;
   if (seam.edge.valid()) {
     next = mo_.edges[seam.edge.index()].surfaces;
-    add_sheets_past_concave_feet(mo_.edges[seam.edge.index()].generators, seam.x, r, next);
+    add_sheets_past_concave_feet(values(mo_.edges[seam.edge.index()].generators), seam.x, r, next);
   } else if (once_more) {
     return;
   } else {
@@ -292,7 +292,7 @@ void Tracer::finish_on_border(int piece, const SurfacePoint& p, const Vec3& dir,
   // The piece and its continuations meet exactly on the seam, so that their partition
   // strips share their end lines (a gap there leaves the cut open).
   SeamCrossing c{seam.x, exact_.distance_to_boundary_fast(seam.x), r, reach, dir, seam,
-                 once_more ? std::vector<int>{only_generator} : net_.streamlines[piece].associated, only_generator};
+                 once_more ? std::vector<int>{only_generator} : values(net_.streamlines[piece].associated), only_generator};
   if (once_more) {
     c.x = p.x;  // the piece's end, on the seam already
   } else if ((c.x - p.x).norm() > 0) {

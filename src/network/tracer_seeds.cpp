@@ -67,7 +67,7 @@ void Tracer::seed_type2(int l) {
     auto& p = net_.streamlines[id];
     p.partition = PartitionId(net_.partitions++);
     for (int gi : gens)
-      if (gi >= 0) p.associated.push_back(gi);
+      if (gi >= 0) p.associated.emplace_back(gi);
     std::sort(p.associated.begin(), p.associated.end());
     push_point(id, {line.triangle, c});
     push_point(id, start.end);
@@ -92,8 +92,8 @@ const SingularityLine* Tracer::type1_ending_at(const Vec3& x, bool entering) con
 
 void Tracer::project_entering_type1(int l) {
   const auto& line = sing_.lines[l];
-  for (int g : mo_.surfaces[line.surface.index()].generators)
-    if (g >= 0) net_.line_partitions[l].emplace_back(g, net_.partitions++);
+  for (const GeneratorId g : mo_.surfaces[line.surface.index()].generators)
+    if (g.valid()) net_.line_partitions[l].emplace_back(g, PartitionId(net_.partitions++));
   if (line.polyline.size() < 2 || !has_field(line.surface)) return;
   const Vec3 end = line.polyline.back();
   if (type1_ending_at(end, false)) return;
@@ -103,7 +103,7 @@ void Tracer::project_entering_type1(int l) {
   const Vec3 dir = (end - line.polyline[line.polyline.size() - 2]).normalized();
   for (const auto& [g, partition] : net_.line_partitions[l]) {
     const int id = new_piece(l, -1, line.surface);
-    net_.streamlines[id].partition = PartitionId(partition);
+    net_.streamlines[id].partition = partition;
     net_.streamlines[id].associated = {g};
     push_point_raw(id, end, radius_at(m, p));
     finish_on_border(id, p, dir);
@@ -134,14 +134,14 @@ void Tracer::seed_carried_type1(int l) {
     if (d < best) best = d, mid_point = pi;
   }
   if (mid_point < 0) return;
-  std::vector<std::pair<int, int>> parts;
+  std::vector<std::pair<int, int>> parts;  // (generator, partition)
   for (const auto& t : mo_.points[mid_point].touches) {
     const auto it = gen_of_.find({static_cast<int>(t.entity.kind), t.entity.index});
     if (it == gen_of_.end()) continue;
     if (std::none_of(parts.begin(), parts.end(), [&](const auto& q) { return q.first == it->second; }))
       parts.emplace_back(it->second, net_.partitions++);
   }
-  net_.line_partitions[l] = parts;
+  for (const auto& [g, partition] : parts) net_.line_partitions[l].emplace_back(GeneratorId(g), PartitionId(partition));
   auto& sheets = net_.sheet_partitions[l];
   sheets = sheet_partitions(line, mo_.points[mid_point].position, static_cast<int>(parts.size()));
   const std::set<MedialSurfaceId> own(e.surfaces.begin(), e.surfaces.end());
@@ -212,7 +212,7 @@ void Tracer::seed_carried_type1(int l) {
       const int id = new_piece(l, -1, chosen_s);
       auto& piece = net_.streamlines[id];
       piece.partition = PartitionId(partition);
-      piece.associated = {g};
+      piece.associated = {GeneratorId(g)};
       add_smooth_generators(chosen_s, chosen.start.x, chosen.direction, chosen_n, piece.associated);
       net_.streamlines[id].polyline.push_back(vpos);
       net_.streamlines[id].radius.push_back(mo_.points[mo_.vertices[vid.index()].point].radius);
@@ -257,15 +257,15 @@ int Tracer::seed_along_edge(int l, const SheetPartition& sp, MedialVertexId v, M
     const bool forward = ed.ends[0] == v;
     if ((!forward && ed.ends[1] != v) || ed.ends[forward ? 1 : 0].valid() || ed.polyline.size() < 2) continue;
     std::vector<int> across;
-    for (int g : ed.generators)
-      if (g != gs[0] && g != gs[1]) across.push_back(g);
+    for (const GeneratorId id : ed.generators)
+      if (const int g = id.value; g != gs[0] && g != gs[1]) across.push_back(g);
     const auto far = mo_.points[forward ? ed.polyline.back() : ed.polyline.front()].position;
-    const auto corner = vertex_on(ed.generators, far, std::numeric_limits<double>::infinity());
+    const auto corner = vertex_on(values(ed.generators), far, std::numeric_limits<double>::infinity());
     if (across.empty() || !corner) continue;
     const int id = new_piece(l, -1, sp.surface);
     auto& piece = net_.streamlines[id];
     piece.partition = sp.partition;
-    piece.associated = across;
+    piece.associated = ids_of<GeneratorId>(across);
     piece.edge = ve;
     const auto& vp = mo_.points[mo_.vertices[v.index()].point];
     push_point_raw(id, vp.position, vp.radius);
@@ -312,7 +312,7 @@ void Tracer::seed_transition(int l, const std::vector<std::pair<int, int>>& part
       const int id = new_piece(l, -1, s);
       auto& piece = net_.streamlines[id];
       piece.partition = PartitionId(partition);
-      piece.associated = {g};
+      piece.associated = {GeneratorId(g)};
       add_smooth_generators(s, q.x, d, n.normalized(), piece.associated);
       piece.polyline.push_back(end);
       piece.radius.push_back(r_end);

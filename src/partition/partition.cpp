@@ -298,10 +298,12 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
       const int c = child.value;
       const auto& ch = net.streamlines[c];
       if (ch.polyline.size() < 2 || (ch.polyline.front() - x).norm() > on) continue;
-      for (int g : sl.associated) {
-        if (std::count(ch.associated.begin(), ch.associated.end(), g)) continue;
-        for (int g2 : ch.associated) {
-          if (std::count(sl.associated.begin(), sl.associated.end(), g2)) continue;
+      for (const GeneratorId g_id : sl.associated) {
+        const int g = g_id.value;
+        if (std::count(ch.associated.begin(), ch.associated.end(), GeneratorId(g))) continue;
+        for (const GeneratorId g2_id : ch.associated) {
+          const int g2 = g2_id.value;
+          if (std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(g2))) continue;
           const auto fp = foot(g, x), fc = foot(g2, x);
           if (!fp || !fc || (*fp - *fc).norm() >= 0.25 * r) continue;
           // The one that lies on the other's generator too is where both go.
@@ -316,7 +318,8 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
     // feet near it go there too, where it lies on their generator's closure: a foot moved to the
     // corner at an edge's end, with the face along that edge keeping its own foot up the edge,
     // would leave the wedge between the two end segments open.
-    for (int g : sl.associated) {
+    for (const GeneratorId g_id : sl.associated) {
+      const int g = g_id.value;
       const auto moved = out.find({static_cast<int>(i), g, 1});
       if (moved == out.end()) continue;
       const Vec3 f = moved->second;
@@ -324,8 +327,9 @@ std::map<std::array<int, 3>, Vec3> seam_feet(const medial::MedialObject& mo, con
         const int c = child.value;
         const auto& ch = net.streamlines[c];
         if (ch.polyline.size() < 2 || (ch.polyline.front() - x).norm() > on) continue;
-        for (int g2 : ch.associated) {
-          if (std::count(sl.associated.begin(), sl.associated.end(), g2)) continue;
+        for (const GeneratorId g2_id : ch.associated) {
+          const int g2 = g2_id.value;
+          if (std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(g2))) continue;
           const auto it = out.find({c, g2, 0});
           const auto fc = it != out.end() ? std::optional<Vec3>(it->second) : foot(g2, x);
           if (!fc || (*fc - f).norm() <= on || (*fc - f).norm() >= 0.25 * r) continue;
@@ -411,10 +415,10 @@ std::optional<Strip> sheet_strip(const medial::MedialObject& mo, const network::
   // The convex edge between the sheet's two faces, if there is one.
   const auto gs = mo.surfaces[sp.surface.index()].generators;
   EdgeId convex;
-  if (gs[0] >= 0 && gs[1] >= 0 && mo.generators[gs[0]].kind == EntityKind::Face &&
-      mo.generators[gs[1]].kind == EntityKind::Face) {
-    const auto& f0 = mo.generators[gs[0]].members;
-    const auto& f1 = mo.generators[gs[1]].members;
+  if (gs[0].valid() && gs[1].valid() && mo.generators[gs[0].index()].kind == EntityKind::Face &&
+      mo.generators[gs[1].index()].kind == EntityKind::Face) {
+    const auto& f0 = mo.generators[gs[0].index()].members;
+    const auto& f1 = mo.generators[gs[1].index()].members;
     for (size_t e = 0; e < model.edges.size() && !convex.valid(); ++e) {
       const auto& fa = model.edges[e].faces;
       if (!fa[0].valid() || !fa[1].valid()) continue;
@@ -462,12 +466,13 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
     const int twin = earlier[i];
-    for (int g : sl.associated) {
+    for (const GeneratorId g_id : sl.associated) {
+      const int g = g_id.value;
       // Of two pieces on one medial line, the later one's strips onto the generators the
       // earlier one has would lie on the earlier one's: two partition faces in one place.
       if (twin >= 0) {
         const auto& ta = net.streamlines[twin].associated;
-        if (std::count(ta.begin(), ta.end(), g)) continue;
+        if (std::count(ta.begin(), ta.end(), GeneratorId(g))) continue;
       }
       BoundaryLine bl;
       bl.streamline = static_cast<int>(i);
@@ -483,9 +488,9 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
     for (const auto& [g, pid] : net.line_partitions[l]) {
       BoundaryLine bl;
       bl.singularity = static_cast<int>(l);
-      bl.generator = g;
-      bl.partition = pid;
-      const auto kept = projector.project(sing.lines[l].polyline, g, bl);
+      bl.generator = g.value;
+      bl.partition = pid.value;
+      const auto kept = projector.project(sing.lines[l].polyline, g.value, bl);
       projector.record(std::move(bl), kept);
     }
   }
@@ -518,8 +523,9 @@ std::vector<Closing> closings(const medial::MedialObject& mo, const network::Lin
   for (const auto& [i, open] : open_line) {
     const auto& sl = net.streamlines[i];
     if (!sl.surface.valid() || open < 0.5 * sl.length()) continue;
-    for (int g : mo.surfaces[sl.surface.index()].generators) {
-      if (g < 0 || std::count(sl.associated.begin(), sl.associated.end(), g)) continue;
+    for (const GeneratorId id : mo.surfaces[sl.surface.index()].generators) {
+      const int g = id.value;
+      if (g < 0 || std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(g))) continue;
       Closing c{i, g, {}};
       bool touched = true;
       for (size_t k = 0; k < sl.polyline.size() && touched; ++k) {
@@ -554,14 +560,15 @@ double closing_cell(const medial::MedialObject& mo, const geometry::BoundaryMode
 
 }  // namespace
 
-std::vector<std::pair<int, int>> closing_generators(const medial::MedialObject& mo, const network::Singularities& sing,
-                                                    const network::LineNetwork& net,
-                                                    const geometry::BoundaryModel& model,
-                                                    const geometry::ExactGeometry& exact) {
+std::vector<std::pair<PieceId, GeneratorId>> closing_generators(const medial::MedialObject& mo,
+                                                                const network::Singularities& sing,
+                                                                const network::LineNetwork& net,
+                                                                const geometry::BoundaryModel& model,
+                                                                const geometry::ExactGeometry& exact) {
   const Projected projected = projected_network(mo, sing, net, model, exact);
-  std::vector<std::pair<int, int>> out;
+  std::vector<std::pair<PieceId, GeneratorId>> out;
   for (const auto& c : closings(mo, net, model, exact, projected, 1e-3 * model.diagonal, closing_cell(mo, model)))
-    out.emplace_back(c.piece, c.generator);
+    out.emplace_back(PieceId(c.piece), GeneratorId(c.generator));
   return out;
 }
 

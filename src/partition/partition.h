@@ -103,10 +103,11 @@ std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurfa
 /// strip goes on from over half of it), each with its sheet's other generator, touched all
 /// along: projected onto it too, the surface can close a region (Partition::closing_strips).
 /// For network::trace_network's closer, which carries such pieces on across seams onto it.
-std::vector<std::pair<int, int>> closing_generators(const medial::MedialObject& mo, const network::Singularities& sing,
-                                                    const network::LineNetwork& net,
-                                                    const geometry::BoundaryModel& model,
-                                                    const geometry::ExactGeometry& exact);
+std::vector<std::pair<PieceId, GeneratorId>> closing_generators(const medial::MedialObject& mo,
+                                                                const network::Singularities& sing,
+                                                                const network::LineNetwork& net,
+                                                                const geometry::BoundaryModel& model,
+                                                                const geometry::ExactGeometry& exact);
 
 /// \brief Boundary lines and partition surfaces of a line network.
 Partition build_partition(const medial::MedialObject& mo, const network::Singularities& sing,

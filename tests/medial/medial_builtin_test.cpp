@@ -80,8 +80,8 @@ TEST(MedialTopology, ThinPlateHasOneMidSurfaceBetweenItsLargeFaces) {
   const auto& mo = run.medial;
   int mid = 0;
   for (const auto& s : mo.surfaces) {
-    const auto& fa = run.boundary.faces[mo.generators[s.generators[0]].members[0]];
-    const auto& fb = run.boundary.faces[mo.generators[s.generators[1]].members[0]];
+    const auto& fa = run.boundary.faces[mo.generators[s.generators[0].index()].members[0]];
+    const auto& fb = run.boundary.faces[mo.generators[s.generators[1].index()].members[0]];
     if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
       ++mid;
       for (int p : s.points) EXPECT_NEAR(mo.points[p].position.z(), 0.0, 1e-9);
@@ -146,8 +146,8 @@ TEST(MedialMesh, BoxSheetsAreExactRegions) {
   int with_zero_radius = 0;
   for (const auto& s : mo.surfaces) {
     ASSERT_TRUE(s.remeshed);
-    const auto& fa = run.boundary.faces[mo.generators[s.generators[0]].members[0]];
-    const auto& fb = run.boundary.faces[mo.generators[s.generators[1]].members[0]];
+    const auto& fa = run.boundary.faces[mo.generators[s.generators[0].index()].members[0]];
+    const auto& fb = run.boundary.faces[mo.generators[s.generators[1].index()].members[0]];
     if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
       EXPECT_NEAR(s.area, 4.0 * 2.0, 1e-9);  // |x| <= 2, |y| <= 1 at z = 0
       continue;
@@ -169,7 +169,7 @@ TEST(MedialTopology, LBracketHas23Sheets) {
   EXPECT_EQ(mo.surfaces.size(), 23u);
   int with_edge = 0;
   for (const auto& s : mo.surfaces)
-    for (int g : s.generators) with_edge += mo.generators[g].kind == EntityKind::Edge;
+    for (const GeneratorId g : s.generators) with_edge += mo.generators[g.index()].kind == EntityKind::Edge;
   EXPECT_EQ(with_edge, 4);  // 2 parabolic sheets and 2 cap sheets touch the concave edge
 }
 
@@ -181,8 +181,8 @@ TEST(MedialTopology, PlateWithBossHas30Sheets) {
   EXPECT_EQ(mo.surfaces.size(), 30u);
   int edge_face = 0, edge_edge = 0;
   for (const auto& s : mo.surfaces) {
-    const int n = (mo.generators[s.generators[0]].kind == EntityKind::Edge) +
-                  (mo.generators[s.generators[1]].kind == EntityKind::Edge);
+    const int n = (mo.generators[s.generators[0].index()].kind == EntityKind::Edge) +
+                  (mo.generators[s.generators[1].index()].kind == EntityKind::Edge);
     edge_face += n == 1;
     edge_edge += n == 2;
   }

@@ -8,10 +8,10 @@
 namespace mhx::test {
 
 /// The boundary faces a medial edge or vertex touches (via its generators).
-inline std::set<int> faces_of(const medial::MedialObject& mo, const std::vector<int>& generators) {
+inline std::set<int> faces_of(const medial::MedialObject& mo, const std::vector<GeneratorId>& generators) {
   std::set<int> faces;
-  for (int g : generators)
-    if (mo.generators[g].kind == EntityKind::Face) faces.insert(mo.generators[g].members[0]);
+  for (const GeneratorId g : generators)
+    if (mo.generators[g.index()].kind == EntityKind::Face) faces.insert(mo.generators[g.index()].members[0]);
   return faces;
 }
 

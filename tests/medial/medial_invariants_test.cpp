@@ -85,8 +85,8 @@ void check_invariants(const std::string& input) {
   // Sheets between two planar faces lie in their bisector plane.
   for (size_t s = 0; s < mo.surfaces.size(); ++s) {
     const auto& surf = mo.surfaces[s];
-    const auto& ga = mo.generators[surf.generators[0]];
-    const auto& gb = mo.generators[surf.generators[1]];
+    const auto& ga = mo.generators[surf.generators[0].index()];
+    const auto& gb = mo.generators[surf.generators[1].index()];
     const bool planar = ga.kind == EntityKind::Face && gb.kind == EntityKind::Face &&
                         b.faces[ga.members[0]].type == geometry::SurfaceType::Plane &&
                         b.faces[gb.members[0]].type == geometry::SurfaceType::Plane;
@@ -217,7 +217,7 @@ void expect_no_sheet_within_a_closure(const std::string& input) {
   int within = 0;
   for (size_t s = 0; s < mo.surfaces.size(); ++s) {
     const auto& sh = mo.surfaces[s];
-    const Generator &g0 = mo.generators[sh.generators[0]], &g1 = mo.generators[sh.generators[1]];
+    const Generator &g0 = mo.generators[sh.generators[0].index()], &g1 = mo.generators[sh.generators[1].index()];
     const bool first_lower = static_cast<int>(g0.kind) > static_cast<int>(g1.kind);
     if (!in_closure(first_lower ? g0 : g1, first_lower ? g1 : g0)) continue;
     ++within;

@@ -69,8 +69,8 @@ TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
   ASSERT_EQ(boss.size(), 1u);
   const int boss_sheet = *boss.begin();
   auto has_concave_generator = [&](int surface) {
-    for (int g : mo.surfaces[surface].generators)
-      if (mo.generators[g].kind == EntityKind::Edge) return true;
+    for (const GeneratorId g : mo.surfaces[surface].generators)
+      if (mo.generators[g.index()].kind == EntityKind::Edge) return true;
     return false;
   };
   for (size_t l = 0; l < sing.lines.size(); ++l) {
@@ -161,7 +161,7 @@ TEST(NetworkPaperCases, LongPrismPartitionSurfacesSpanTheLength) {
     ASSERT_EQ(static_cast<int>(net.line_partitions[0].size()), n) << spec;
     const double inradius = std::cos(M_PI / n), length = 6;  // builtin defaults: radius 1, length 6
     for (const auto& [g, pid] : net.line_partitions[0]) {
-      const auto& ps = c.run.partition.surfaces.at(pid);
+      const auto& ps = c.run.partition.surfaces.at(pid.index());
       EXPECT_NEAR(ps.area, inradius * length, 0.03 * inradius * length) << spec << " generator " << g;
     }
   }

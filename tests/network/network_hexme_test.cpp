@@ -74,7 +74,7 @@ TEST(NetworkClosing, ClosedPiecesGoOnAcrossSeamsOntoTheGeneratorClosingThem) {
   ASSERT_FALSE(net.closed.empty());
   int carried = 0;
   for (const auto& [p, g] : net.closed) {
-    const auto& sl = net.streamlines[p];
+    const auto& sl = net.streamlines[p.index()];
     EXPECT_TRUE(std::binary_search(sl.associated.begin(), sl.associated.end(), g)) << "piece " << p;
     for (const PieceId child : sl.children) {
       const int ch = child.value;
@@ -111,8 +111,8 @@ TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
         const double d = (v.point - x).norm();
         if (d >= 2 * mo.spacing) continue;
         bool shared = true;
-        for (int g : gens) {
-          const auto f = network::closest_on_generator(mo.generators[g], b, *c.exact, v.point);
+        for (const GeneratorId g : gens) {
+          const auto f = network::closest_on_generator(mo.generators[g.index()], b, *c.exact, v.point);
           shared = shared && f && (*f - v.point).norm() <= on;
         }
         if (!shared) continue;
@@ -121,8 +121,8 @@ TEST(NetworkEnds, PiecesRunningIntoAConcaveEdgesEndStopAtIt) {
           continue;
         }
         // Where the two feet meet along a convex edge the piece ends there instead.
-        const auto f0 = network::closest_on_generator(mo.generators[gens[0]], b, *c.exact, x);
-        const auto f1 = network::closest_on_generator(mo.generators[gens[1]], b, *c.exact, x);
+        const auto f0 = network::closest_on_generator(mo.generators[gens[0].index()], b, *c.exact, x);
+        const auto f1 = network::closest_on_generator(mo.generators[gens[1].index()], b, *c.exact, x);
         EXPECT_TRUE(f0 && f1 && (*f0 - *f1).norm() < 0.5 * mo.spacing)
             << model << ": piece ends " << d << " from a vertex on both its generators";
       }
@@ -248,7 +248,8 @@ TEST(NetworkSeams, PiecesAlongASeamFollowItTogether) {
       if (!s.along_seam) continue;
       ++along;
       const auto& start = s.polyline.front();
-      for (int g : s.associated) {
+      for (const GeneratorId gid : s.associated) {
+        const int g = gid.value;
         const auto foot = network::closest_on_generator(mo.generators[g], c.run.boundary, *c.exact, start);
         ASSERT_TRUE(foot.has_value());
         EXPECT_NEAR((*foot - start).norm(), s.radius.front(), 0.05 * s.radius.front() + mo.spacing) << model;
@@ -290,7 +291,7 @@ TEST(NetworkEnteringLines, OneLineAcrossTheSheetMetByStreamlinesAndCarriedOnAcro
     if (line.type != network::SingularityType::Type1 || !line.surface.valid()) continue;
     ++entering;
     across += at_carried_end(line.polyline.front()) && at_carried_end(line.polyline.back());
-    for (const auto& [g, pid] : net.line_partitions[l]) entering_partitions.insert(pid);
+    for (const auto& [g, pid] : net.line_partitions[l]) entering_partitions.insert(pid.value);
   }
   EXPECT_EQ(entering, 3);
   EXPECT_EQ(across, 1);

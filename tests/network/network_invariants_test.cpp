@@ -58,13 +58,15 @@ TEST_P(NetworkOnEveryModel, EveryStreamlineEndsSomewhereValid) {
           // edge's strip to a face that the edge bounds, touched at the same point.
           const auto& child = net.streamlines[ch];
           std::vector<int> shared;
-          for (int g : child.associated) {
-            if (std::count(s.associated.begin(), s.associated.end(), g)) {
+          for (const GeneratorId gid : child.associated) {
+            const int g = gid.value;
+            if (std::count(s.associated.begin(), s.associated.end(), gid)) {
               shared.push_back(g);
               continue;
             }
             const auto fc = network::closest_on_generator(mo.generators[g], model, *c.exact, end);
-            for (int gp : s.associated) {
+            for (const GeneratorId gp_id : s.associated) {
+              const int gp = gp_id.value;
               const auto fp = network::closest_on_generator(mo.generators[gp], model, *c.exact, end);
               const bool one_concave = (mo.generators[g].kind == EntityKind::Face) != (mo.generators[gp].kind == EntityKind::Face);
               if (one_concave && fc && fp && (*fc - *fp).norm() < 0.05 * std::max(s.radius.back(), mo.spacing)) {

@@ -85,9 +85,9 @@ TEST(Singularities, FlipPrismLineEntersWhereTheFramesFlip) {
   // The surface lies between the bottom (the plane y = 0) and the twisted face.
   const auto& s = mo.surfaces[in.surface.index()];
   std::vector<geometry::SurfaceType> types;
-  for (int g : s.generators) {
-    ASSERT_EQ(mo.generators[g].kind, EntityKind::Face);
-    types.push_back(b.faces[mo.generators[g].members[0]].type);
+  for (const GeneratorId g : s.generators) {
+    ASSERT_EQ(mo.generators[g.index()].kind, EntityKind::Face);
+    types.push_back(b.faces[mo.generators[g.index()].members[0]].type);
   }
   std::sort(types.begin(), types.end());
   EXPECT_EQ(types[0], geometry::SurfaceType::Plane);

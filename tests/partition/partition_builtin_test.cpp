@@ -128,8 +128,8 @@ TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
       for (size_t i = 0; i < st.line.size(); ++i)  // each ruling's ends and middle
         for (double t : {0.0, 0.5, 1.0}) {
           const Eigen::Vector3d x = (1 - t) * st.line[i] + t * st.feet[i];
-          const auto f0 = network::closest_on_generator(mo.generators[gs[0]], c.run.boundary, *c.exact, x);
-          const auto f1 = network::closest_on_generator(mo.generators[gs[1]], c.run.boundary, *c.exact, x);
+          const auto f0 = network::closest_on_generator(mo.generators[gs[0].index()], c.run.boundary, *c.exact, x);
+          const auto f1 = network::closest_on_generator(mo.generators[gs[1].index()], c.run.boundary, *c.exact, x);
           ASSERT_TRUE(f0 && f1);
           off = std::max(off, std::abs((*f0 - x).norm() - (*f1 - x).norm()));
         }

@@ -47,7 +47,7 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
       if (bl.streamline < 0 || bl.points.empty()) continue;
       const auto& sl = net.streamlines[bl.streamline];
       if (bl.index.front() == 0 && bl.index.back() + 1 == static_cast<int>(sl.polyline.size()) &&
-          std::count(sl.associated.begin(), sl.associated.end(), bl.generator))
+          std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(bl.generator)))
         ends[{bl.streamline, bl.generator}] = {bl.points.front(), bl.points.back()};
     }
     // Per (piece, generator) at a seam: the continuations' first feet on generators only they
@@ -63,8 +63,8 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
         for (const auto& [key2, fc] : ends) {
           if (key2.first != child.value) continue;
           const auto& assoc = net.streamlines[child.index()].associated;
-          if (std::count(assoc.begin(), assoc.end(), key.second) ||
-              std::count(sl.associated.begin(), sl.associated.end(), key2.second))
+          if (std::count(assoc.begin(), assoc.end(), GeneratorId(key.second)) ||
+              std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(key2.second)))
             continue;
           if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
           const auto back = network::closest_on_generator(mo.generators[key.second], b, *c.exact, fc.first);
@@ -76,7 +76,7 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
       // along that edge left up it would leave a wedge open).
       for (const PieceId child : sl.children)
         for (const auto& [key2, fc] : ends) {
-          if (key2.first != child.value || std::count(sl.associated.begin(), sl.associated.end(), key2.second)) continue;
+          if (key2.first != child.value || std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(key2.second))) continue;
           if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
           const auto there = network::closest_on_generator(mo.generators[key2.second], b, *c.exact, fp.second);
           if (there && (*there - fp.second).norm() <= same) wedges += (fc.first - fp.second).norm() > same;
