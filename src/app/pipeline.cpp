@@ -209,7 +209,7 @@ void add_network(Run& run, const Options& options, const Context& ctx) {
   std::vector<geometry::RuledStrip> strips;
   for (const auto& ps : run.partition.surfaces) {
     surfaces += !ps.triangles.empty();
-    for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id});
+    for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id.value});
   }
   int skipped = 0;
   run.partition_faces = geometry::make_ruled_faces(
@@ -233,10 +233,10 @@ void add_network(Run& run, const Options& options, const Context& ctx) {
   const auto& ob = run.partition.open;
   r["partition"]["open_border"] = {{"length", ob.length / b.diagonal},
                                    {"worst", ob.worst / b.diagonal},
-                                   {"worst_surface", ob.worst_surface},
+                                   {"worst_surface", ob.worst_surface.value},
                                    {"worst_at", {ob.worst_at.x(), ob.worst_at.y(), ob.worst_at.z()}}};
   auto& crossing = r["partition"]["crossings"] = nlohmann::json::array();
-  for (const auto& [a, b2] : run.partition.crossings) crossing.push_back({a, b2});
+  for (const auto& [a, b2] : run.partition.crossings) crossing.push_back({a.value, b2.value});
 }
 
 Run run_fields(const std::string& input, const Options& options, const Context& ctx) {

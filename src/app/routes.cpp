@@ -75,8 +75,8 @@ std::string why_partition_cannot_close(const partition::Partition& p, double dia
     return msg.str();
   }
   if (const auto& x = p.crossings; !x.empty())
-    return "partition surfaces " + std::to_string(x.front().first) + " and " +
-           std::to_string(x.front().second) + " cross without sharing a line (" + std::to_string(x.size()) +
+    return "partition surfaces " + std::to_string(x.front().first.value) + " and " +
+           std::to_string(x.front().second.value) + " cross without sharing a line (" + std::to_string(x.size()) +
            " such pairs), so the regions they cut are not blocks; not split";
   return {};
 }

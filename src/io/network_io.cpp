@@ -44,10 +44,10 @@ Grid boundary_lines_grid(const partition::Partition& part) {
   for (const char* name : {"partition", "generator", "streamline", "singularity"}) g.cell_data.push_back({name, 1, {}, true});
   for (const auto& bl : part.boundary_lines) {
     g.add_cell(VtkCell::PolyLine, append_polyline(g, bl.points));
-    g.cell_data[0].values.push_back(bl.partition);
-    g.cell_data[1].values.push_back(bl.generator);
-    g.cell_data[2].values.push_back(bl.streamline);
-    g.cell_data[3].values.push_back(bl.singularity);
+    g.cell_data[0].values.push_back(bl.partition.value);
+    g.cell_data[1].values.push_back(bl.generator.value);
+    g.cell_data[2].values.push_back(bl.streamline.value);
+    g.cell_data[3].values.push_back(bl.singularity.value);
   }
   return g;
 }
@@ -60,8 +60,8 @@ Grid partition_surfaces_grid(const partition::Partition& part) {
     g.points.insert(g.points.end(), ps.points.begin(), ps.points.end());
     for (const auto& t : ps.triangles) {
       g.add_cell(VtkCell::Triangle, {base + t[0], base + t[1], base + t[2]});
-      id.values.push_back(ps.id);
-      sing.values.push_back(ps.singularity);
+      id.values.push_back(ps.id.value);
+      sing.values.push_back(ps.singularity.value);
     }
   }
   g.cell_data = {id, sing};
@@ -73,7 +73,7 @@ Grid open_border_grid(const partition::Partition& part) {
   DataArray id{"surface_id", 1, {}, true}, line{"on_medial_line", 1, {}, true};
   for (const auto& sg : part.open.segments) {
     g.add_cell(VtkCell::Line, append_polyline(g, {sg.a, sg.b}));
-    id.values.push_back(sg.surface);
+    id.values.push_back(sg.surface.value);
     line.values.push_back(sg.line ? 1 : 0);
   }
   g.cell_data = {id, line};

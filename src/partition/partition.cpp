@@ -61,9 +61,10 @@ bool pierces(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const V
 
 }  // namespace
 
-std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurface>& surfaces, double cell) {
+std::vector<std::pair<PartitionId, PartitionId>> find_crossings(const std::vector<PartitionSurface>& surfaces,
+                                                                double cell) {
   struct Tri {
-    int surface;
+    PartitionId surface;
     Vec3 v[3];
   };
   std::vector<Tri> tris;
@@ -83,7 +84,7 @@ std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurfa
         for (int k = a.z(); k <= b.z(); ++k) fn(key(i, j, k));
   };
   for (size_t t = 0; t < tris.size(); ++t) cells_of(tris[t], [&](std::uint64_t k) { grid[k].push_back(static_cast<int>(t)); });
-  std::set<std::pair<int, int>> out;
+  std::set<std::pair<PartitionId, PartitionId>> out;
   for (size_t t = 0; t < tris.size(); ++t) {
     std::set<int> near;
     cells_of(tris[t], [&](std::uint64_t k) {
@@ -107,7 +108,7 @@ namespace {
 
 /// A strip border segment that ends inside the solid.
 struct OpenSegment {
-  int surface = -1;   ///< partition surface id
+  PartitionId surface;  ///< partition surface id
   int strip = -1;     ///< index into that surface's strips
   bool line = false;  ///< on the strip's medial line (else an end segment)
   double length = 0, distance = 0;
@@ -211,7 +212,7 @@ namespace {
 /// surfaces; `piece_of_strip`: which piece each strip projects, (partition id, strip index).
 struct Projected {
   Partition partition;
-  std::map<std::pair<int, int>, int> piece_of_strip;
+  std::map<std::pair<PartitionId, int>, PieceId> piece_of_strip;
 };
 
 class Projector {
@@ -225,13 +226,13 @@ class Projector {
   /// line's ball radii, a nearest point farther than twice the radius (Partition::off_feet) is
   /// no touching vector's foot and is left out too.
   /// `seam`: feet to use instead at the line's first and last points (see seam_feet).
-  std::vector<Vec3> project(const std::vector<Vec3>& line, int generator, BoundaryLine& bl,
+  std::vector<Vec3> project(const std::vector<Vec3>& line, GeneratorId generator, BoundaryLine& bl,
                             const std::vector<double>* radius = nullptr,
                             const std::array<std::optional<Vec3>, 2>& seam = {}) {
     std::vector<Vec3> kept;
     for (size_t k = 0; k < line.size(); ++k) {
       const Vec3& x = line[k];
-      auto foot = network::closest_on_generator(mo_.generators[generator], model_, exact_, x);
+      auto foot = network::closest_on_generator(mo_.generators[generator.index()], model_, exact_, x);
       if (k == 0 && seam[0]) foot = seam[0];
       if (k + 1 == line.size() && k > 0 && seam[1]) foot = seam[1];
       if (!foot) {
@@ -250,19 +251,19 @@ class Projector {
   }
 
   /// Adds a strip to partition `id` (one with no boundary line of its own: a sheet partition's).
-  void add(int id, int singularity, Strip st) {
-    if (id < 0 || id >= net_.partitions) return;
-    auto& ps = out_.partition.surfaces[id];
-    if (ps.singularity < 0) ps.singularity = singularity;
+  void add(PartitionId id, SingularityId singularity, Strip st) {
+    if (!id.valid() || id.value >= net_.partitions) return;
+    auto& ps = out_.partition.surfaces[id.index()];
+    if (!ps.singularity.valid()) ps.singularity = singularity;
     add_strip(ps, st.line, st.feet, tiny_);
     ps.strips.push_back(std::move(st));
   }
 
   void record(BoundaryLine bl, const std::vector<Vec3>& line_kept) {
     if (bl.points.size() < 2) return;
-    if (bl.partition >= 0 && bl.partition < net_.partitions) {
-      const auto& ps = out_.partition.surfaces[bl.partition];
-      if (bl.streamline >= 0) out_.piece_of_strip[{ps.id, static_cast<int>(ps.strips.size())}] = bl.streamline;
+    if (bl.partition.valid() && bl.partition.value < net_.partitions) {
+      const auto& ps = out_.partition.surfaces[bl.partition.index()];
+      if (bl.streamline.valid()) out_.piece_of_strip[{ps.id, static_cast<int>(ps.strips.size())}] = bl.streamline;
       add(bl.partition, bl.singularity, {line_kept, bl.points});
     }
     out_.partition.boundary_lines.push_back(std::move(bl));
@@ -466,38 +467,38 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
     const auto& sl = net.streamlines[i];
     if (sl.polyline.size() < 2) continue;
     const int twin = earlier[i];
-    for (const GeneratorId g_id : sl.associated) {
-      const int g = g_id.value;
+    for (const GeneratorId g : sl.associated) {
       // Of two pieces on one medial line, the later one's strips onto the generators the
       // earlier one has would lie on the earlier one's: two partition faces in one place.
       if (twin >= 0) {
         const auto& ta = net.streamlines[twin].associated;
-        if (std::count(ta.begin(), ta.end(), GeneratorId(g))) continue;
+        if (std::count(ta.begin(), ta.end(), g)) continue;
       }
       BoundaryLine bl;
-      bl.streamline = static_cast<int>(i);
-      bl.singularity = sl.singularity.value;
+      bl.streamline = PieceId(static_cast<int>(i));
+      bl.singularity = sl.singularity;
       bl.generator = g;
-      bl.partition = sl.partition.value;
+      bl.partition = sl.partition;
       const int id = static_cast<int>(i);
-      const auto kept = projector.project(sl.polyline, g, bl, &sl.radius, {seam(id, g, 0), seam(id, g, 1)});
+      const auto kept =
+          projector.project(sl.polyline, g, bl, &sl.radius, {seam(id, g.value, 0), seam(id, g.value, 1)});
       projector.record(std::move(bl), kept);
     }
   }
   for (size_t l = 0; l < sing.lines.size() && l < net.line_partitions.size(); ++l) {
     for (const auto& [g, pid] : net.line_partitions[l]) {
       BoundaryLine bl;
-      bl.singularity = static_cast<int>(l);
-      bl.generator = g.value;
-      bl.partition = pid.value;
-      const auto kept = projector.project(sing.lines[l].polyline, g.value, bl);
+      bl.singularity = SingularityId(static_cast<int>(l));
+      bl.generator = g;
+      bl.partition = pid;
+      const auto kept = projector.project(sing.lines[l].polyline, g, bl);
       projector.record(std::move(bl), kept);
     }
   }
   for (size_t l = 0; l < sing.lines.size() && l < net.sheet_partitions.size(); ++l)
     for (const auto& sp : net.sheet_partitions[l])
       if (auto st = sheet_strip(mo, sing, net, model, exact, static_cast<int>(l), sp))
-        projector.add(sp.partition.value, static_cast<int>(l), std::move(*st));
+        projector.add(sp.partition, SingularityId(static_cast<int>(l)), std::move(*st));
 }
 
 /// A piece projected onto one of its sheet's generators only (the other would put a dihedral
@@ -508,28 +509,28 @@ void project_network(const medial::MedialObject& mo, const network::Singularitie
 /// foot one ball radius away, else the strip would not be the sweep of touching vectors).
 /// Returns those (piece, generator) pairs, with the feet.
 struct Closing {
-  int piece = -1, generator = -1;
+  PieceId piece;
+  GeneratorId generator;
   std::vector<Vec3> feet;
 };
 std::vector<Closing> closings(const medial::MedialObject& mo, const network::LineNetwork& net,
                               const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
                               const Projected& projected, double tolerance, double cell) {
-  std::map<int, double> open_line;  // piece → open length of its medial line
+  std::map<PieceId, double> open_line;  // piece → open length of its medial line
   for (const auto& o : open_segments(projected.partition.surfaces, exact, tolerance, cell))
     if (o.line)
       if (const auto it = projected.piece_of_strip.find({o.surface, o.strip}); it != projected.piece_of_strip.end())
         open_line[it->second] += o.length;
   std::vector<Closing> out;
   for (const auto& [i, open] : open_line) {
-    const auto& sl = net.streamlines[i];
+    const auto& sl = net.streamlines[i.index()];
     if (!sl.surface.valid() || open < 0.5 * sl.length()) continue;
-    for (const GeneratorId id : mo.surfaces[sl.surface.index()].generators) {
-      const int g = id.value;
-      if (g < 0 || std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(g))) continue;
+    for (const GeneratorId g : mo.surfaces[sl.surface.index()].generators) {
+      if (!g.valid() || std::count(sl.associated.begin(), sl.associated.end(), g)) continue;
       Closing c{i, g, {}};
       bool touched = true;
       for (size_t k = 0; k < sl.polyline.size() && touched; ++k) {
-        const auto foot = network::closest_on_generator(mo.generators[g], model, exact, sl.polyline[k]);
+        const auto foot = network::closest_on_generator(mo.generators[g.index()], model, exact, sl.polyline[k]);
         touched = foot && std::abs((*foot - sl.polyline[k]).norm() - sl.radius[k]) <= 0.02 * sl.radius[k] + 0.1 * mo.spacing;
         if (touched) c.feet.push_back(*foot);
       }
@@ -544,11 +545,11 @@ Projected projected_network(const medial::MedialObject& mo, const network::Singu
                             const geometry::ExactGeometry& exact) {
   Projected out;
   out.partition.surfaces.resize(net.partitions);
-  for (int i = 0; i < net.partitions; ++i) out.partition.surfaces[i].id = i;
+  for (int i = 0; i < net.partitions; ++i) out.partition.surfaces[i].id = PartitionId(i);
   std::vector<int> earlier(net.streamlines.size(), -1);
   for (size_t i = 0; i < net.streamlines.size(); ++i)
     if ((earlier[i] = earlier_on_its_line(net, static_cast<int>(i))) >= 0)
-      out.partition.same_line.emplace_back(static_cast<int>(i), earlier[i]);
+      out.partition.same_line.emplace_back(PieceId(static_cast<int>(i)), PieceId(earlier[i]));
   Projector projector(mo, net, model, exact, out);
   project_network(mo, sing, net, model, exact, earlier, projector);
   return out;
@@ -568,7 +569,7 @@ std::vector<std::pair<PieceId, GeneratorId>> closing_generators(const medial::Me
   const Projected projected = projected_network(mo, sing, net, model, exact);
   std::vector<std::pair<PieceId, GeneratorId>> out;
   for (const auto& c : closings(mo, net, model, exact, projected, 1e-3 * model.diagonal, closing_cell(mo, model)))
-    out.emplace_back(PieceId(c.piece), GeneratorId(c.generator));
+    out.emplace_back(c.piece, c.generator);
   return out;
 }
 
@@ -583,12 +584,12 @@ Partition build_partition(const medial::MedialObject& mo, const network::Singula
   out.closing_strips = static_cast<int>(net.closed.size());
   Projector projector(mo, net, model, exact, projected);
   for (auto& c : closings(mo, net, model, exact, projected, tolerance, cell)) {
-    const auto& sl = net.streamlines[c.piece];
+    const auto& sl = net.streamlines[c.piece.index()];
     BoundaryLine bl;
     bl.streamline = c.piece;
-    bl.singularity = sl.singularity.value;
+    bl.singularity = sl.singularity;
     bl.generator = c.generator;
-    bl.partition = sl.partition.value;
+    bl.partition = sl.partition;
     bl.points = std::move(c.feet);
     for (size_t k = 0; k < bl.points.size(); ++k) bl.index.push_back(static_cast<int>(k));
     projector.record(std::move(bl), sl.polyline);

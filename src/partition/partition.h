@@ -22,10 +22,10 @@ using Vec3 = Eigen::Vector3d;
 
 /// \brief A medial line's projection onto one boundary generator.
 struct BoundaryLine {
-  int streamline = -1;          ///< the streamline piece projected (-1: a singularity line)
-  int singularity = -1;         ///< the singularity line projected, or the one the streamline comes from
-  int generator = -1;           ///< index into MedialObject::generators
-  int partition = -1;           ///< the partition surface it bounds
+  PieceId streamline;           ///< the streamline piece projected (none: a singularity line)
+  SingularityId singularity;    ///< the singularity line projected, or the one the streamline comes from
+  GeneratorId generator;        ///< the boundary generator it lies on
+  PartitionId partition;        ///< the partition surface it bounds
   std::vector<Vec3> points;     ///< feet, of the medial line's points that have one
   std::vector<int> index;       ///< per foot: the index of its point in the medial line
 };
@@ -38,8 +38,8 @@ struct Strip {
 
 /// \brief One partition surface as a triangle mesh (strips, not welded to each other).
 struct PartitionSurface {
-  int id = -1;                                 ///< partition id (LineNetwork)
-  int singularity = -1;                        ///< the singularity line it emanates from
+  PartitionId id;                              ///< partition id (LineNetwork)
+  SingularityId singularity;                   ///< the singularity line it emanates from
   std::vector<Vec3> points;                    ///< #P
   std::vector<std::array<int, 3>> triangles;   ///< #T indices into points
   double area = 0;
@@ -61,7 +61,7 @@ struct Partition {
   /// same one that runs along it all the way, within r/3): (piece, earlier piece). Their strips
   /// onto the earlier one's generators are left out, so a partition surface made of such
   /// pieces alone is empty.
-  std::vector<std::pair<int, int>> same_line;
+  std::vector<std::pair<PieceId, PieceId>> same_line;
   /// Sheet partitions (network::SheetPartition) built: bounded at both ends of their line by a
   /// curve to the boundary. The rest stay empty.
   int sheet_surfaces = 0;
@@ -71,7 +71,7 @@ struct Partition {
   int closing_strips = 0;
   /// Pairs of partition surfaces that cross: an edge of one's triangles pierces the inside of
   /// the other's (meeting along shared lines, or touching, does not count).
-  std::vector<std::pair<int, int>> crossings;
+  std::vector<std::pair<PartitionId, PartitionId>> crossings;
   /// Length of strip borders (medial-line sides and end segments; the boundary lines lie on
   /// the boundary) that end inside the solid: farther than `OpenBorder::tolerance` from the
   /// boundary and from every other strip. Such a partition surface cannot close a cell.
@@ -79,12 +79,12 @@ struct Partition {
     double length = 0;                          ///< model units
     double worst = 0;                           ///< largest such distance, model units
     Vec3 worst_at = Vec3::Zero();               ///< where
-    int worst_surface = -1;                     ///< on which partition surface
+    PartitionId worst_surface;                  ///< on which partition surface
     double tolerance = 0;
     /// The open segments themselves (written to open_border.vtu).
     struct Segment {
       Vec3 a, b;
-      int surface = -1;    ///< partition surface id
+      PartitionId surface;  ///< partition surface id
       bool line = false;   ///< on a strip's medial line (else a strip's end segment)
     };
     std::vector<Segment> segments;
@@ -97,7 +97,7 @@ Partition::OpenBorder open_border(const std::vector<PartitionSurface>& surfaces,
 
 /// \brief Pairs (id, id) of surfaces whose triangles cross: an edge of one pierces the inside of
 /// a triangle of the other (away from its edges). `cell`: grid size for the search.
-std::vector<std::pair<int, int>> find_crossings(const std::vector<PartitionSurface>& surfaces, double cell);
+std::vector<std::pair<PartitionId, PartitionId>> find_crossings(const std::vector<PartitionSurface>& surfaces, double cell);
 
 /// \brief The pieces of the network whose partition surface ends at their medial line (no other
 /// strip goes on from over half of it), each with its sheet's other generator, touched all

@@ -285,13 +285,13 @@ TEST(NetworkEnteringLines, OneLineAcrossTheSheetMetByStreamlinesAndCarriedOnAcro
     return std::any_of(carried_ends.begin(), carried_ends.end(), [&](const auto& e) { return (e - x).norm() < 1e-9; });
   };
   int entering = 0, across = 0;
-  std::set<int> entering_partitions;
+  std::set<PartitionId> entering_partitions;
   for (size_t l = 0; l < sing.lines.size(); ++l) {
     const auto& line = sing.lines[l];
     if (line.type != network::SingularityType::Type1 || !line.surface.valid()) continue;
     ++entering;
     across += at_carried_end(line.polyline.front()) && at_carried_end(line.polyline.back());
-    for (const auto& [g, pid] : net.line_partitions[l]) entering_partitions.insert(pid.value);
+    for (const auto& [g, pid] : net.line_partitions[l]) entering_partitions.insert(pid);
   }
   EXPECT_EQ(entering, 3);
   EXPECT_EQ(across, 1);

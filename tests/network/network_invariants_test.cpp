@@ -121,8 +121,8 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
   EXPECT_EQ(part.missing_feet, 0);
   EXPECT_EQ(part.off_feet, 0);
   for (const auto& bl : part.boundary_lines) {
-    if (bl.streamline < 0) continue;
-    const auto& s = net.streamlines[bl.streamline];
+    if (!bl.streamline.valid()) continue;
+    const auto& s = net.streamlines[bl.streamline.index()];
     ASSERT_EQ(bl.points.size(), s.polyline.size());
     ASSERT_EQ(bl.index.size(), bl.points.size());
     for (size_t k = 0; k < bl.points.size(); ++k) {
@@ -147,7 +147,7 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
   std::vector<geometry::RuledStrip> strips;
   for (const auto& ps : part.surfaces) {
     mesh_area += ps.area;
-    for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id});
+    for (const auto& st : ps.strips) strips.push_back({st.line, st.feet, ps.id.value});
   }
   // Every strip gives faces, or every flat pair of strips made one (a plate's strips to its two
   // faces): one face each, or one planar triangle per segment of a fan onto one point.
@@ -166,12 +166,12 @@ TEST_P(NetworkOnEveryModel, BoundaryLinesAndPartitionSurfaces) {
     // A root that joined another line at once (the separatrix between two singular points,
     // traced from the other end) has no surface of its own, nor have pieces on an earlier
     // one's medial line.
-    std::set<int> on_earlier_line;
+    std::set<PieceId> on_earlier_line;
     for (const auto& [piece, earlier] : part.same_line) on_earlier_line.insert(piece);
     bool only_stubs = true;
     for (size_t i = 0; i < net.streamlines.size(); ++i) {
       const auto& s = net.streamlines[i];
-      if (s.partition.value == p && s.length() > mo.spacing && !on_earlier_line.count(static_cast<int>(i))) only_stubs = false;
+      if (s.partition.value == p && s.length() > mo.spacing && !on_earlier_line.count(PieceId(static_cast<int>(i)))) only_stubs = false;
     }
     if (only_stubs) continue;
     EXPECT_GT(root_pieces.area, 0) << "partition " << p;

@@ -46,7 +46,7 @@ inline Eigen::Vector3d singular_point(const network::SingularityLine& l) {
 /// splitter would get two faces there, and the regions between them slivers. Each pair as
 /// "partition a / partition b at x".
 inline std::vector<std::string> coincident_strips(const partition::Partition& part, double tol) {
-  std::vector<std::pair<int, const partition::Strip*>> strips;
+  std::vector<std::pair<PartitionId, const partition::Strip*>> strips;
   for (const auto& ps : part.surfaces)
     for (const auto& st : ps.strips)
       if (st.line.size() >= 4) strips.emplace_back(ps.id, &st);

@@ -12,7 +12,7 @@ using namespace mhx;
 TEST(PartitionCrossings, PiercingCountsSharedLinesDoNot) {
   auto strip = [](int id, Eigen::Vector3d a0, Eigen::Vector3d a1, Eigen::Vector3d b0, Eigen::Vector3d b1) {
     partition::PartitionSurface ps;
-    ps.id = id;
+    ps.id = PartitionId(id);
     ps.points = {a0, a1, b1, b0};
     ps.triangles = {{0, 1, 2}, {0, 2, 3}};
     return ps;

@@ -20,7 +20,7 @@ TEST(PartitionOpenBorder, StripsEndingInsideTheSolidAreOpen) {
   using V = Eigen::Vector3d;
   auto surface = [](int id, double x0, double x1, double zfoot) {
     partition::PartitionSurface ps;
-    ps.id = id;
+    ps.id = PartitionId(id);
     partition::Strip st;
     for (int i = 0; i <= 8; ++i) {
       const double x = x0 + (x1 - x0) * i / 8;
@@ -34,7 +34,7 @@ TEST(PartitionOpenBorder, StripsEndingInsideTheSolidAreOpen) {
   const auto up = surface(0, -3, 3, 1), down = surface(1, -3, 3, -1);
   const auto alone = partition::open_border({up}, *c.exact, tol, cell);
   EXPECT_NEAR(alone.length, 6, 1e-9);  // its medial line, x from -3 to 3 at z = 0
-  EXPECT_EQ(alone.worst_surface, 0);
+  EXPECT_EQ(alone.worst_surface, PartitionId(0));
   EXPECT_NEAR(alone.worst, 1, 1e-9);    // the middle of the line is 1 from the top and bottom
   EXPECT_EQ(partition::open_border({up, down}, *c.exact, tol, cell).length, 0);
   const auto shorter = partition::open_border({surface(0, -1, 1, 1), surface(1, -1, 1, -1)}, *c.exact, tol, cell);

@@ -42,12 +42,12 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
     const auto& b = c.run.boundary;
     // Per piece: its boundary lines' first and last feet, by generator (its own generators:
     // closing strips, decided later, are not matched at seams).
-    std::map<std::pair<int, int>, std::pair<Eigen::Vector3d, Eigen::Vector3d>> ends;
+    std::map<std::pair<PieceId, GeneratorId>, std::pair<Eigen::Vector3d, Eigen::Vector3d>> ends;
     for (const auto& bl : c.run.partition.boundary_lines) {
-      if (bl.streamline < 0 || bl.points.empty()) continue;
-      const auto& sl = net.streamlines[bl.streamline];
+      if (!bl.streamline.valid() || bl.points.empty()) continue;
+      const auto& sl = net.streamlines[bl.streamline.index()];
       if (bl.index.front() == 0 && bl.index.back() + 1 == static_cast<int>(sl.polyline.size()) &&
-          std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(bl.generator)))
+          std::count(sl.associated.begin(), sl.associated.end(), bl.generator))
         ends[{bl.streamline, bl.generator}] = {bl.points.front(), bl.points.back()};
     }
     // Per (piece, generator) at a seam: the continuations' first feet on generators only they
@@ -56,29 +56,29 @@ TEST(PartitionSeams, NearlyAgreeingFeetOfAFaceAndItsEdgeAreOne) {
     int merged = 0, apart = 0, wedges = 0;
     const double same = 1e-6 * b.diagonal;
     for (const auto& [key, fp] : ends) {
-      const auto& sl = net.streamlines[key.first];
+      const auto& sl = net.streamlines[key.first.index()];
       if (sl.end != LineEnd::MedialEdge) continue;
       std::vector<Eigen::Vector3d> near;
       for (const PieceId child : sl.children)
         for (const auto& [key2, fc] : ends) {
-          if (key2.first != child.value) continue;
+          if (key2.first != child) continue;
           const auto& assoc = net.streamlines[child.index()].associated;
-          if (std::count(assoc.begin(), assoc.end(), GeneratorId(key.second)) ||
-              std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(key2.second)))
+          if (std::count(assoc.begin(), assoc.end(), key.second) ||
+              std::count(sl.associated.begin(), sl.associated.end(), key2.second))
             continue;
           if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
-          const auto back = network::closest_on_generator(mo.generators[key.second], b, *c.exact, fc.first);
+          const auto back = network::closest_on_generator(mo.generators[key.second.index()], b, *c.exact, fc.first);
           if (back && (*back - fc.first).norm() <= same) near.push_back(fc.first);
         }
       // And every continuation's foot near it that could lie there (the piece's foot is on
       // the closure of its generator) does: with several continuations, each goes to the
-      // one foot (s10o: the corner at the end of the wedge's axis edge; a foot on the face
-      // along that edge left up it would leave a wedge open).
+      // one foot (at a corner where a wedge's axis edge ends, a foot on the face along that
+      // edge left up it would leave a wedge open).
       for (const PieceId child : sl.children)
         for (const auto& [key2, fc] : ends) {
-          if (key2.first != child.value || std::count(sl.associated.begin(), sl.associated.end(), GeneratorId(key2.second))) continue;
+          if (key2.first != child || std::count(sl.associated.begin(), sl.associated.end(), key2.second)) continue;
           if ((fp.second - fc.first).norm() >= 0.25 * sl.radius.back()) continue;
-          const auto there = network::closest_on_generator(mo.generators[key2.second], b, *c.exact, fp.second);
+          const auto there = network::closest_on_generator(mo.generators[key2.second.index()], b, *c.exact, fp.second);
           if (there && (*there - fp.second).norm() <= same) wedges += (fc.first - fp.second).norm() > same;
         }
       if (near.empty()) continue;

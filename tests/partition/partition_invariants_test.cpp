@@ -21,8 +21,8 @@ TEST_P(PartitionOnEveryModel, PiecesOnAnEarlierLineRunAlongIt) {
     const std::string& in = GetParam();
     const auto& run = test::network_case(in).run;
     for (const auto& [piece, earlier] : run.partition.same_line) {
-      const auto& a = run.network.streamlines[piece].polyline;
-      const auto& b = run.network.streamlines[earlier].polyline;
+      const auto& a = run.network.streamlines[piece.index()].polyline;
+      const auto& b = run.network.streamlines[earlier.index()].polyline;
       ASSERT_GE(a.size(), 2u);
       // The direction of b where it passes nearest a's middle.
       const Eigen::Vector3d mid = a[a.size() / 2];
