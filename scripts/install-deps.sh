@@ -4,7 +4,7 @@
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 packages=(
-  build-essential cmake make git pkg-config python3
+  build-essential cmake make git pkg-config python3 python3-meshio
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev
   libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev

@@ -61,6 +61,12 @@ target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli medialhex)
 mhx_test(model.cli test_cli model 20)
 
+# The mesh files read back by meshio, with Debian's interpreter (python3-meshio is installed for it).
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME model.formats COMMAND ${SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/app/formats_read_back.py
+         $<TARGET_FILE:medialhex>)
+set_tests_properties(model.formats PROPERTIES LABELS model COST 5)
+
 # No function in src/ over 150 lines, no source file over 800 (docs/architecture.md).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME unit.code_size COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function-lengths.py

@@ -1,9 +1,9 @@
-#include "app/pipeline.h"
-
 #include <filesystem>
 #include <fstream>
 
+#include "app/pipeline.h"
 #include "core/error.h"
+#include "hexmesh/export.h"
 #include "io/fields_io.h"
 #include "io/hex_io.h"
 #include "io/medial_io.h"
@@ -14,14 +14,17 @@ namespace mhx::app {
 
 namespace {
 
-/// Writes the files (`write(dir)`) and report.json into `outdir`, whole or not at all.
+/// Writes the files (`write(dir)`) and report.json into `outdir`, whole or not at all: an
+/// interrupt while writing leaves nothing (the temporary folder goes, then the signal acts).
 template <class Write>
 void write_output(const std::string& outdir, const nlohmann::json& report, const Context& ctx, Write write) {
   try {
+    const io::HeldSignals held;
     io::OutputDir out(outdir);
     ctx.report("write", 0);
     write(out.file(""));
     std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
+    if (held.pending()) return;
     out.commit();
   } catch (const std::runtime_error& e) {
     throw StageError("output", e.what());
@@ -73,7 +76,7 @@ nlohmann::json run_command(const std::string& input, const std::string& outdir, 
     if (!run.blocks.blocks.empty()) io::write_block_files(dir, run.blocks);
     if (run.mesh) {
       io::write_vtu(dir / "mesh.vtu", io::hex_mesh_grid(run.mesh->mesh));
-      std::ofstream(dir / "mesh.msh", std::ios::binary) << run.mesh->msh;
+      hexmesh::write_mesh_files(dir, run.mesh->mesh, run.groups, options.formats);
     }
   });
   if (run.failure) throw *run.failure;

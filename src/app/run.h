@@ -12,7 +12,9 @@
 #include "frames/medial_frames.h"
 #include "geometry/geometry.h"
 #include "geometry/ruled_faces.h"
+#include "hexmesh/export.h"
 #include "hexmesh/gmsh_mesher.h"
+#include "hexmesh/groups.h"
 #include "medial/medial.h"
 #include "network/singularities.h"
 #include "network/streamlines.h"
@@ -37,6 +39,8 @@ struct Options {
   double face_tolerance = 1e-3;
   decompose::DecomposeParams decompose;  ///< stage 7
   hexmesh::HexMeshParams mesh;           ///< stage 7
+  /// Formats the mesh is written in besides mesh.vtu (hexmesh/export.h).
+  std::vector<hexmesh::MeshFormat> formats{hexmesh::MeshFormat::Msh41};
   /// Stage 7's fallback routes (app/routes.h) where the first route gives no mesh: the solid
   /// as one block and the sweep route (2.5D parts)...
   bool sweep_fallback = true;
@@ -93,6 +97,7 @@ struct Run {
   decompose::Decomposition blocks;
   std::optional<hexmesh::BlockMesh> mesh;  ///< empty when stage 7 stopped (kept when only its checks failed)
   hexmesh::MeshQuality quality;
+  hexmesh::MeshGroups groups;         ///< the mesh's physical groups (per CAD face and edge, per block)
   std::optional<StageError> failure;  ///< why stage 7 stopped; none when it did not
 };
 

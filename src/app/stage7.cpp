@@ -98,6 +98,29 @@ void run_routes(Run& run, const RouteInput& in, const Options& options, const Co
   run.quality = kept->quality;
 }
 
+/// Report `hex.groups`: the physical groups as their tags, names and sizes.
+nlohmann::json groups_report(const hexmesh::MeshGroups& g, const hexmesh::HexMesh& mesh) {
+  nlohmann::json volumes = nlohmann::json::array(), surfaces = nlohmann::json::array(),
+                 curves = nlohmann::json::array();
+  std::vector<int> hexes(g.blocks, 0);
+  for (const BlockId b : mesh.block) ++hexes[b.index()];
+  for (int b = 0; b < g.blocks; ++b)
+    volumes.push_back({{"tag", b + 1}, {"name", "block_" + std::to_string(b)}, {"hexes", hexes[b]}});
+  volumes.push_back({{"tag", g.blocks + 1}, {"name", "solid"}, {"hexes", mesh.hexes.size()}});
+  for (size_t k = 0; k < g.surfaces.size(); ++k)
+    surfaces.push_back({{"tag", k + 1},
+                        {"name", g.surfaces[k].name},
+                        {"faces", values(g.surfaces[k].faces)},
+                        {"quads", g.surfaces[k].quads.size()}});
+  for (size_t k = 0; k < g.curves.size(); ++k)
+    curves.push_back({{"tag", k + 1}, {"name", g.curves[k].name}, {"lines", g.curves[k].lines.size()}});
+  return {{"volumes", volumes},
+          {"surfaces", surfaces},
+          {"curves", curves},
+          {"unassigned_quads", g.unassigned_quads},
+          {"edges_not_followed", values(g.edges_not_followed)}};
+}
+
 /// Report `hex`: counts, size, smoothing and quality of the run's mesh. Throws
 /// StageError("hexmesh") when it has inverted hexes or non-conformal faces (naming their blocks).
 void report_mesh(const Run& run, nlohmann::json& r) {
@@ -107,16 +130,18 @@ void report_mesh(const Run& run, nlohmann::json& r) {
               {"nodes", run.mesh->mesh.nodes.size()},
               {"size", run.mesh->size},
               {"curve_classes", run.mesh->curve_classes},
-              {"smoothing", {{"moves", run.mesh->smoothing.moves},
-                             {"min_before", run.mesh->smoothing.min_before},
-                             {"avg_before", run.mesh->smoothing.avg_before}}},
+              {"smoothing",
+               {{"moves", run.mesh->smoothing.moves},
+                {"min_before", run.mesh->smoothing.min_before},
+                {"avg_before", run.mesh->smoothing.avg_before}}},
               {"min_scaled_jacobian", q.min_scaled_jacobian},
               {"avg_scaled_jacobian", q.avg_scaled_jacobian},
               {"inverted", q.inverted},
               {"volume_error", std::abs(q.volume - b.volume) / b.volume},
               {"max_boundary_distance", q.max_boundary_distance / b.diagonal},
               {"boundary_quads", q.boundary_quads},
-              {"nonconformal_faces", q.nonconformal_faces}};
+              {"nonconformal_faces", q.nonconformal_faces},
+              {"groups", groups_report(run.groups, run.mesh->mesh)}};
   if (q.inverted == 0 && q.nonconformal_faces == 0) return;
   std::set<int> bad;
   const auto& m = run.mesh->mesh;
@@ -142,6 +167,10 @@ nlohmann::json routes_report(const std::vector<RouteAttempt>& routes) {
 }  // namespace
 
 void add_blocks(Run& run, const Options& options, const Context& ctx) {
+  // Before any route: hexes of size h fill the solid's volume about once (the structured
+  // mesher checks again from its interval counts).
+  const double h = options.mesh.size > 0 ? options.mesh.size : run.boundary.diagonal / 25;
+  hexmesh::check_mesh_size(run.boundary.volume / (h * h * h), h, options.mesh.max_hexes);
   geometry::FaceSet cuts = run.partition_faces;
   run.medial_route = run.medial.degeneracies.empty();
   if (!run.medial_route) {
@@ -158,6 +187,9 @@ void add_blocks(Run& run, const Options& options, const Context& ctx) {
     const RouteInput in{run, cuts, run.medial_route ? &run.partition : nullptr};
     run_routes(run, in, options, ctx);
     const auto t_quality = std::chrono::steady_clock::now();
+    ctx.report("groups", 0);
+    const geometry::ExactGeometry exact(run.solid, run.boundary);
+    run.groups = hexmesh::mesh_groups(run.mesh->mesh, run.boundary, exact);
     report_mesh(run, r);
     r["time"]["quality_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_quality).count();
   } catch (const StageError& e) {

@@ -194,6 +194,8 @@ BoundaryModel build_boundary_model(const Solid& solid, const BoundaryParams& par
   for (int i = 1; i <= fmap.Extent(); ++i) {
     const TopoDS_Face& face = TopoDS::Face(fmap(i));
     BoundaryFace& bf = model.faces[i - 1];
+    for (const auto& [named, name] : solid.impl().face_names)
+      if (named.IsSame(face)) bf.name = name;
     BRepAdaptor_Surface surf(face);
     bf.type = surface_type(surf);
     GProp_GProps props;

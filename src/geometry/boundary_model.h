@@ -25,6 +25,7 @@ const char* to_string(Convexity c);
 
 struct BoundaryFace {
   SurfaceType type = SurfaceType::Other;
+  std::string name;             ///< the face's name in the CAD file (STEP), empty when it has none
   double area = 0;              ///< surface area (model units²)
   Box3 bbox;                    ///< axis-aligned bounding box
   std::vector<EdgeId> edges;    ///< bounding edges (each once, seams included)

@@ -30,6 +30,9 @@ class Solid {
 /// Throws InputError with one line naming the input and the problem.
 Solid load_solid(const std::string& spec, const Context& ctx = {});
 
+/// \brief The version of OpenCASCADE medialhex was built with.
+std::string occ_version();
+
 /// \brief Writes the solid in OpenCASCADE's BREP format (for other tools, e.g. Gmsh). Throws
 /// std::runtime_error on failure.
 void write_brep(const Solid& solid, const std::filesystem::path& path);

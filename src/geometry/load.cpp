@@ -1,37 +1,41 @@
 // Reading a solid from STEP / IGES / BREP files or from a built-in spec, with the checks that
 // turn bad input into one clear error line (missing, empty, garbage, no solid, several, zero volume).
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeSolid.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
+#include <BRepCheck_Shell.hxx>
 #include <BRepGProp.hxx>
+#include <BRepLib.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
-#include <BRepBndLib.hxx>
 #include <Bnd_Box.hxx>
-#include <BRepLib.hxx>
 #include <GProp_GProps.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Static.hxx>
-#include <STEPControl_Reader.hxx>
-#include <ShapeFix_Shape.hxx>
-#include <ShapeFix_Solid.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
+#include <STEPControl_Reader.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <ShapeFix_Solid.hxx>
 #include <Standard_Failure.hxx>
+#include <Standard_Version.hxx>
+#include <StepRepr_RepresentationItem.hxx>
+#include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
-#include <gp_Ax1.hxx>
-#include <gp_Trsf.hxx>
-#include <BRepCheck_Shell.hxx>
-
+#include <XSControl_TransferReader.hxx>
+#include <XSControl_WorkSession.hxx>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gp_Ax1.hxx>
+#include <gp_Trsf.hxx>
 
 #include "core/error.h"
 #include "geometry/occ_solid.h"
@@ -74,7 +78,29 @@ TopoDS_Shape load_builtin(const std::string& spec) {
   return make_builtin(name, values);
 }
 
-TopoDS_Shape read_file(const std::string& path) {
+/// A shape read from a file, with the names its faces carry there.
+struct ReadShape {
+  TopoDS_Shape shape;
+  std::vector<std::pair<TopoDS_Shape, std::string>> face_names;
+};
+
+/// The names the STEP file gives the faces of `shape` (its ADVANCED_FACE entities' names),
+/// leaving out empty ones and the placeholder "NONE" some exporters write.
+std::vector<std::pair<TopoDS_Shape, std::string>> step_face_names(const STEPControl_Reader& reader,
+                                                                  const TopoDS_Shape& shape) {
+  std::vector<std::pair<TopoDS_Shape, std::string>> out;
+  const Handle(XSControl_TransferReader) transfer = reader.WS()->TransferReader();
+  if (transfer.IsNull()) return out;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    const auto item = Handle(StepRepr_RepresentationItem)::DownCast(transfer->EntityFromShapeResult(ex.Current(), 1));
+    if (item.IsNull() || item->Name().IsNull()) continue;
+    const std::string name = item->Name()->ToCString();
+    if (!name.empty() && name != "NONE") out.emplace_back(ex.Current(), name);
+  }
+  return out;
+}
+
+ReadShape read_file(const std::string& path) {
   namespace fs = std::filesystem;
   // OpenCASCADE's readers print their own diagnostics; medialhex reports one line instead.
   Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
@@ -87,12 +113,14 @@ TopoDS_Shape read_file(const std::string& path) {
     if (!probe) throw InputError("cannot open file for reading");
   }
   const std::string ext = lower(fs::path(path).extension().string());
-  TopoDS_Shape shape;
+  ReadShape out;
+  TopoDS_Shape& shape = out.shape;
   if (ext == ".step" || ext == ".stp") {
     STEPControl_Reader reader;
     if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) throw InputError("not a readable STEP file");
     if (reader.TransferRoots() == 0) throw InputError("STEP file holds no transferable shape");
     shape = reader.OneShape();
+    out.face_names = step_face_names(reader, shape);
   } else if (ext == ".iges" || ext == ".igs") {
     IGESControl_Reader reader;
     if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) throw InputError("not a readable IGES file");
@@ -105,7 +133,7 @@ TopoDS_Shape read_file(const std::string& path) {
     throw InputError("unknown file type '" + ext + "' (expected .step, .stp, .iges, .igs or .brep)");
   }
   if (shape.IsNull()) throw InputError("file holds no shape");
-  return shape;
+  return out;
 }
 
 /// Picks the one solid of `shape`, closing a lone closed shell into a solid.
@@ -136,8 +164,8 @@ TopoDS_Solid the_solid(const TopoDS_Shape& shape) {
 Solid load_solid(const std::string& spec, const Context& ctx) {
   const bool builtin = spec.rfind("builtin:", 0) == 0;
   try {
-    TopoDS_Shape shape = builtin ? load_builtin(spec) : read_file(spec);
-    TopoDS_Solid solid = the_solid(shape);
+    ReadShape read = builtin ? ReadShape{load_builtin(spec), {}} : read_file(spec);
+    TopoDS_Solid solid = the_solid(read.shape);
     BRepCheck_Analyzer check(solid);
     if (!check.IsValid()) {
       ShapeFix_Solid fix(solid);
@@ -166,6 +194,7 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
     if (!(volume > 1e-9 * diag * diag * diag)) throw InputError("solid has zero volume");
     auto impl = std::make_shared<SolidImpl>();
     impl->shape = solid;
+    impl->face_names = std::move(read.face_names);
     Solid out(impl);
     out.name = spec;
     return out;
@@ -192,6 +221,8 @@ Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const
   out.name = solid.name;
   return out;
 }
+
+std::string occ_version() { return OCC_VERSION_COMPLETE; }
 
 void write_brep(const Solid& solid, const std::filesystem::path& path) {
   if (!BRepTools::Write(solid.impl().shape, path.string().c_str())) throw std::runtime_error("cannot write " + path.string());

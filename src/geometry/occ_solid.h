@@ -4,6 +4,8 @@
 #include <TopoDS_Shape.hxx>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "geometry/geometry.h"
 
@@ -11,6 +13,9 @@ namespace mhx::geometry {
 
 struct SolidImpl {
   TopoDS_Shape shape;  ///< a TopoDS_Solid
+  /// Faces the CAD file names (STEP), with their names; a face the loader's repair rebuilt
+  /// keeps none.
+  std::vector<std::pair<TopoDS_Shape, std::string>> face_names;
 };
 
 /// Builds built-in model `name` with `values` overriding defaults. Throws InputError.

@@ -1,6 +1,6 @@
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
-add_library(mhx_hexmesh STATIC quality.cpp smooth.cpp gmsh_mesher.cpp block_mesher.cpp sweep_mesher.cpp)
+add_library(mhx_hexmesh STATIC quality.cpp smooth.cpp groups.cpp export.cpp gmsh_mesher.cpp block_mesher.cpp sweep_mesher.cpp)
 target_link_libraries(mhx_hexmesh PUBLIC mhx_core mhx_geometry mhx_decompose)
 target_include_directories(mhx_hexmesh SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR} ${GMSH_INCLUDE_DIR})
 target_link_libraries(mhx_hexmesh PRIVATE ${GMSH_LIBRARY} TKernel TKMath TKBRep TKTopAlgo TKGeomBase TKGeomAlgo TKG3d TKG2d TKShHealing TKPrim TKBO TKMesh)

@@ -330,7 +330,8 @@ std::vector<double> mean_value_coordinates(const std::vector<Vec3>& ring, const 
 
 class StructuredMesher {
  public:
-  StructuredMesher(const decompose::Decomposition& d, double h, double max_turn) : d_(d), h_(h), max_turn_(max_turn) {}
+  StructuredMesher(const decompose::Decomposition& d, double h, double max_turn, double max_hexes)
+      : d_(d), h_(h), max_turn_(max_turn), max_hexes_(max_hexes) {}
 
   BlockMesh run(const Context& ctx) {
     const auto& solids = d_.shapes.impl().solids;
@@ -380,7 +381,9 @@ class StructuredMesher {
     }
     for (size_t c = 0; c < chains_.size(); ++c) {
       const int k = classes_.find(static_cast<int>(c));
-      intervals_.push_back(std::max({1, class_min[k], static_cast<int>(std::lround(class_length[k] / h_))}));
+      // Bounded, so that a size far too small for the part reaches the size check, not an overflow.
+      const double n = std::min(1e9, std::round(class_length[k] / h_));
+      intervals_.push_back(std::max({1, class_min[k], static_cast<int>(n)}));
     }
     // A prism's source is quad-meshed by splitting a coarser mesh through its every other border
     // node (Gmsh's full-quad recombination): each of its edges needs an even interval count.
@@ -393,6 +396,7 @@ class StructuredMesher {
           if (classes_.find(static_cast<int>(o)) == cls) ++intervals_[o];
       }
     }
+    check_mesh_size(hex_estimate(), h_, max_hexes_);
     out_.curve_classes = static_cast<int>(class_length.size());
     out_.curves = static_cast<int>(chains_.size());
     out_.size = h_;
@@ -416,6 +420,23 @@ class StructuredMesher {
   }
 
  private:
+  /// Hexes the intervals give: n0·n1·n2 per cube; per prism, its source's quads counted as a
+  /// square of a quarter of its border's intervals, times its layers.
+  double hex_estimate() const {
+    double total = 0;
+    for (size_t b = 0; b < cubes_.size(); ++b) {
+      if (prisms_[b]) {
+        double border = 0;
+        for (int c : prism_chains_[b].a) border += intervals_[c];
+        total += (border / 4) * (border / 4) * intervals_[prism_chains_[b].lat[0]];
+        continue;
+      }
+      const auto& ch = block_chains_[b];
+      total += static_cast<double>(intervals_[ch[0]]) * intervals_[ch[4]] * intervals_[ch[8]];
+    }
+    return total;
+  }
+
   int vertex_node(const TopoDS_Vertex& v) {
     const int before = vertices_.Extent();
     const int i = vertices_.Add(v);
@@ -738,6 +759,7 @@ class StructuredMesher {
   std::vector<Chain> chains_;
   UnionFind classes_;
   double max_turn_ = 0;
+  double max_hexes_ = 0;
   std::vector<int> intervals_;
   std::map<int, ChainNodes> chain_nodes_;
   std::map<std::array<int, 4>, SideNodes> sides_;
@@ -748,8 +770,8 @@ class StructuredMesher {
 
 }  // namespace
 
-BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn,
-                                 const Context& ctx) {
+BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn, const Context& ctx,
+                                 double max_hexes) {
   for (const auto& b : blocks.blocks)
     if (b.kind == decompose::BlockKind::Other)
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +
@@ -757,7 +779,7 @@ BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double 
                                       ": only mappable and swept blocks are meshed");
   ctx.report("hexmesh", 0);
   try {
-    return StructuredMesher(blocks, h, max_turn).run(ctx);
+    return StructuredMesher(blocks, h, max_turn, max_hexes).run(ctx);
   } catch (const Standard_Failure& e) {
     const char* what = e.GetMessageString();
     throw StageError("hexmesh", std::string("OpenCASCADE failed: ") + (what && *what ? what : e.DynamicType()->Name()));

@@ -11,9 +11,9 @@ namespace mhx::hexmesh {
 
 /// \brief Meshes every block with target size `h`: mappable ones as logical cubes, swept ones
 /// that are straight extrusions as prisms over a quad mesh of their source (none may be
-/// `Other`). `msh` is left empty. Throws StageError("hexmesh", …) naming the block that cannot
-/// be meshed.
+/// `Other`). Throws StageError("hexmesh", …) naming the block that cannot be meshed, and
+/// InputError when the intervals would give more than `max_hexes` hexes (check_mesh_size).
 BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn,
-                                 const Context& ctx = {});
+                                 const Context& ctx = {}, double max_hexes = HexMeshParams{}.max_hexes);
 
 }  // namespace mhx::hexmesh

@@ -46,24 +46,6 @@ std::vector<int> boundary_tags(int dim, int tag) {
   return tags;
 }
 
-/// The current Gmsh model's mesh as a .msh file of `version`, through a temporary file.
-std::string current_msh(double version) {
-  gmsh::option::setNumber("Mesh.MshFileVersion", version);
-  std::string name = (std::filesystem::temp_directory_path() / "medialhex-XXXXXX.msh").string();
-  const int fd = ::mkstemps(name.data(), 4);  // a fresh file; Gmsh picks the format by ".msh"
-  if (fd < 0) throw StageError("hexmesh", "cannot create a temporary file for the .msh");
-  ::close(fd);
-  const std::filesystem::path path(name);
-  gmsh::write(path.string());
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  in.close();
-  std::error_code ec;
-  std::filesystem::remove(path, ec);
-  return ss.str();
-}
-
 BlockMesh mesh_in_session(const decompose::Decomposition& blocks, double h, const HexMeshParams& params,
                           const Context& ctx) {
   BlockMesh out;
@@ -182,58 +164,32 @@ BlockMesh mesh_in_session(const decompose::Decomposition& blocks, double h, cons
   }
   if (out.mesh.hexes.empty()) throw StageError("hexmesh", "Gmsh made no hexahedra");
 
-  out.msh = current_msh(params.msh_version);
   return out;
 }
 
 }  // namespace
 
-std::string write_msh(const HexMesh& mesh, double version) {
-  GmshSession session;
-  try {
-    std::vector<std::size_t> tags(mesh.nodes.size());
-    std::vector<double> coords;
-    for (size_t i = 0; i < mesh.nodes.size(); ++i) {
-      tags[i] = i + 1;
-      coords.insert(coords.end(), {mesh.nodes[i].x(), mesh.nodes[i].y(), mesh.nodes[i].z()});
-    }
-    std::map<int, std::vector<std::size_t>> by_block;  // block -> element node tags
-    for (size_t e = 0; e < mesh.hexes.size(); ++e)
-      for (int j = 0; j < 8; ++j) by_block[mesh.block[e].value].push_back(static_cast<std::size_t>(mesh.hexes[e][j]) + 1);
-    bool first = true;
-    std::size_t next_element = 1;
-    for (const auto& [block, nodes] : by_block) {
-      const int entity = gmsh::model::addDiscreteEntity(3, block + 1);
-      if (first) gmsh::model::mesh::addNodes(3, entity, tags, coords);
-      first = false;
-      std::vector<std::size_t> elements(nodes.size() / 8);
-      std::iota(elements.begin(), elements.end(), next_element);
-      next_element += elements.size();
-      gmsh::model::mesh::addElementsByType(entity, 5, elements, nodes);
-      const int group = gmsh::model::addPhysicalGroup(3, {entity}, block + 1);
-      gmsh::model::setPhysicalName(3, group, "block_" + std::to_string(block));
-    }
-    return current_msh(version);
-  } catch (...) {
-    throw StageError("hexmesh", "writing the .msh file: " + last_gmsh_error());
-  }
+void check_mesh_size(double estimate, double h, double max_hexes) {
+  if (estimate <= max_hexes) return;
+  // Hexes go as h^-3; a tenth more than the exact ratio keeps rounding of intervals inside.
+  const double fit = h * std::cbrt(estimate / max_hexes) * 1.1;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "the mesh would have about %.3g hexes at size %.3g, over --max-hexes %.3g; --size %.2g or more fits",
+                estimate, h, max_hexes, fit);
+  throw InputError(text);
 }
 
 BlockMesh mesh_blocks(const decompose::Decomposition& blocks, double diagonal, const HexMeshParams& params,
                       const Context& ctx) {
   if (params.mesher == Mesher::Structured) {
-    if (params.msh_version != 4.1 && params.msh_version != 2.2) throw InputError("--msh-version must be 4.1 or 2.2");
-    BlockMesh out = mesh_blocks_structured(blocks, params.size > 0 ? params.size : diagonal / 25,
-                                           params.max_turn_deg * std::numbers::pi / 180, ctx);
-    out.msh = write_msh(out.mesh, params.msh_version);
-    return out;
+    return mesh_blocks_structured(blocks, params.size > 0 ? params.size : diagonal / 25,
+                                  params.max_turn_deg * std::numbers::pi / 180, ctx, params.max_hexes);
   }
   for (const auto& b : blocks.blocks)
     if (b.kind != decompose::BlockKind::Mappable)
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +
                                       (b.why.empty() ? "" : " (" + b.why + ")") + ": only mappable blocks are meshed");
-  if (params.msh_version != 4.1 && params.msh_version != 2.2)
-    throw InputError("--msh-version must be 4.1 or 2.2");
   const double h = params.size > 0 ? params.size : diagonal / 25;
   ctx.report("hexmesh", 0);
   GmshSession session;

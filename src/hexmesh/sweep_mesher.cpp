@@ -217,12 +217,11 @@ void extrude(const QuadMesh& qm, const std::vector<Slot>& slots, const std::vect
   }
 }
 
-/// The .msh text and the quality figures of `out`'s mesh (made at size h).
-void finish(SweptSolid& out, double h, const HexMeshParams& params) {
+/// The quality figures of `out`'s mesh (made at size h).
+void finish(SweptSolid& out, double h) {
   const HexMesh& mesh = out.mesh.mesh;
   if (mesh.hexes.empty()) throw StageError("hexmesh", "sweep: no hexes (no cell inside the solid)");
   out.mesh.size = h;
-  out.mesh.msh = write_msh(mesh, params.msh_version);
   // No smoothing: the quads are Gmsh's, smoothed in their plane; the figures are the mesh's.
   double sum = 0, least = 1;
   for (const auto& e : mesh.hexes) {
@@ -339,7 +338,7 @@ std::optional<SweptSolid> single_sweep(const TopoDS_Shape& shape, const geometry
       extrude(qm, {{0, 0}}, {0, n},
               [&](const Vec3& p, int k) -> Vec3 { return p + (image(p) - p) * (static_cast<double>(k) / n); },
               out.axis, out.mesh.mesh);
-      finish(out, h, params);
+      finish(out, h);
       return out;
     }
   why_not += "; nor is it one sweep (two planar faces joined by four-edged faces, the second an affine image of "
@@ -423,7 +422,7 @@ std::optional<SweptSolid> sweep_mesh(const geometry::Solid& solid, const geometr
   const Vec3 axis = out.axis;
   extrude(qm, slots, first_layer,
           [&](const Vec3& p, int k) -> Vec3 { return p + axis * (layers[k] - t0); }, axis, out.mesh.mesh);
-  finish(out, h, params);
+  finish(out, h);
   return out;
 }
 

@@ -31,6 +31,9 @@ struct MedialParams {
 };
 
 /// \brief Computes the medial object. Throws StageError("medial", ...) on failure.
+/// \brief The version of CGAL medialhex was built with.
+std::string cgal_version();
+
 MedialObject compute_medial_object(const geometry::BoundaryModel& model, const geometry::ExactGeometry& exact,
                                    const MedialParams& params, const Context& ctx = {});
 

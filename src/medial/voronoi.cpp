@@ -5,6 +5,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/version_macros.h>
 
 #include <algorithm>
 #include <map>
@@ -180,3 +181,9 @@ VoronoiResult voronoi_medial(const std::vector<Sample>& samples, const Generator
 }
 
 }  // namespace mhx::medial::detail
+
+namespace mhx::medial {
+
+std::string cgal_version() { return CGAL_VERSION_STR; }
+
+}  // namespace mhx::medial

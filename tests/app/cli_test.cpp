@@ -3,10 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <unistd.h>
 
@@ -172,12 +178,147 @@ TEST(Cli, RunWritesBlocksMeshAndReportKeys) {
   EXPECT_NE(slurp(out / "mesh.vtu").find("Name=\"scaled_jacobian\""), std::string::npos);
   EXPECT_NE(slurp(out / "blocks.vtu").find("Name=\"kind\""), std::string::npos);
   EXPECT_EQ(slurp(out / "mesh.msh").rfind("$MeshFormat\n4.1", 0), 0u);
-  // Same input, same mesh; --msh-version 2.2 for older readers.
+  for (const char* k : {"volumes", "surfaces", "curves", "unassigned_quads", "edges_not_followed"})
+    EXPECT_TRUE(rep["hex"]["groups"].contains(k)) << k;
+  EXPECT_EQ(rep["hex"]["groups"]["surfaces"].size(), rep["boundary"]["faces"].get<size_t>());
+  // The summary rounds its figures to 3 digits.
+  EXPECT_EQ(r.out.find_first_of('\n'), r.out.size() - 1) << r.out;
+  EXPECT_FALSE(std::regex_search(r.out, std::regex("[0-9]\\.[0-9]{4}"))) << r.out;
+  // Same input, same mesh; --format for the others, mesh.msh in MSH 2.2 for older readers.
   const fs::path again = fresh_dir("run_bracket_again");
-  ASSERT_EQ(run("run builtin:l_bracket -q --msh-version 2.2 -o " + again.string()).code, 0);
+  const Result all = run("run builtin:l_bracket -q --format msh22,inp --format bdf,unv,vtk,su2 -o " + again.string());
+  ASSERT_EQ(all.code, 0) << all.err;
   EXPECT_EQ(slurp(out / "mesh.vtu"), slurp(again / "mesh.vtu"));
   EXPECT_EQ(slurp(again / "mesh.msh").rfind("$MeshFormat\n2.2", 0), 0u);
-  EXPECT_NE(run("run builtin:l_bracket -q --msh-version 3 -o " + again.string()).code, 0);
+  for (const char* f : {"mesh.inp", "mesh.bdf", "mesh.unv", "mesh.vtk", "mesh.su2"})
+    EXPECT_GT(fs::file_size(again / f), 1000u) << f;
+}
+
+// Option values out of range get one plain line naming the option, exit 3, nothing written.
+TEST(Cli, OptionsAreCheckedInPlainWords) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--size -1", "--size must be > 0"},       {"--size 0", "--size must be > 0"},
+      {"--size nan", "--size must be > 0"},      {"--spacing 7", "--spacing must be between"},
+      {"--spacing 0", "--spacing must be between"}, {"--join 3", "--join must be between"},
+      {"--check-stride 0", "--check-stride must be"}, {"--max-hexes 0", "--max-hexes must be"},
+      {"--format foo", "--format 'foo' is not one of"}, {"--format msh41,msh22", "both write mesh.msh"},
+  };
+  for (const auto& [args, what] : cases) {
+    const fs::path out = fresh_dir("options");
+    const Result r = run("run builtin:box -q " + args + " -o " + out.string());
+    EXPECT_EQ(r.code, 3) << args << ": " << r.err;
+    const auto lines = error_lines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << args << ":\n" << r.err;
+    EXPECT_NE(lines[0].find(what), std::string::npos) << lines[0];
+    EXPECT_LT(lines[0].size(), 160u) << lines[0];
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+// A size that would give more hexes than --max-hexes stops before meshing with the estimate and
+// a size that fits; that size does fit.
+TEST(Cli, SizeGuardStopsBeforeMeshingAndNamesASizeThatFits) {
+  const fs::path out = fresh_dir("guard");
+  const Result tiny = run("run builtin:box -q --size 0.01 -o " + out.string());  // 48 million hexes
+  EXPECT_EQ(tiny.code, 3) << tiny.err;
+  ASSERT_EQ(error_lines(tiny.err).size(), 1u) << tiny.err;
+  EXPECT_NE(tiny.err.find("4.8e+07 hexes"), std::string::npos) << tiny.err;
+  EXPECT_FALSE(fs::exists(out));
+  const Result few = run("run builtin:box -q --max-hexes 500 -o " + out.string());
+  EXPECT_EQ(few.code, 3) << few.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(few.err, m, std::regex("--size ([0-9.e+-]+) or more fits"))) << few.err;
+  const Result fits = run("run builtin:box -q --max-hexes 500 --size " + m[1].str() + " -o " + out.string());
+  ASSERT_EQ(fits.code, 0) << fits.err;
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_LE(rep["hex"]["count"].get<int>(), 500);
+  EXPECT_GT(rep["hex"]["count"].get<int>(), 100);
+}
+
+// SIGINT or SIGTERM during a run leave neither OUTDIR nor its temporary sibling, and a previous
+// OUTDIR as it was: sent while stages run, and the moment the output starts being written.
+TEST(Cli, InterruptsLeaveNoPartialOutput) {
+  const fs::path out = fresh_dir("interrupt");
+  const std::string staged = "." + out.filename().string() + ".tmp-";
+  auto staging = [&] {
+    for (const auto& e : fs::directory_iterator(out.parent_path()))
+      if (e.path().filename().string().rfind(staged, 0) == 0) return true;
+    return false;
+  };
+  // Runs `run builtin:plate_holes` (a few seconds) and sends `sig` after `delay_ms`, or (-1) as
+  // soon as the temporary folder appears; returns the signal the child died of (0: it exited).
+  auto interrupted = [&](int sig, int delay_ms) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(MEDIALHEX_BINARY, MEDIALHEX_BINARY, "run", "builtin:plate_holes", "--format", "msh41,inp,vtk", "-o",
+              out.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    int status = 0;
+    while (::waitpid(child, &status, WNOHANG) == 0) {
+      const auto ms =
+          std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+      if ((delay_ms >= 0 && ms >= delay_ms) || (delay_ms < 0 && staging())) {
+        ::kill(child, sig);
+        ::waitpid(child, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  };
+  EXPECT_EQ(interrupted(SIGTERM, 300), SIGTERM);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(staging());
+  EXPECT_EQ(interrupted(SIGINT, -1), SIGINT);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(staging());
+  ASSERT_EQ(run("medial builtin:box -q -o " + out.string()).code, 0);
+  const std::string before = slurp(out / "report.json");
+  EXPECT_EQ(interrupted(SIGINT, -1), SIGINT);
+  EXPECT_EQ(slurp(out / "report.json"), before);
+  EXPECT_FALSE(fs::exists(out / "mesh.msh"));
+  EXPECT_FALSE(staging());
+}
+
+TEST(Cli, VersionNamesTheLibraries) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  for (const char* what : {"medialhex ", "OpenCASCADE 7.", "CGAL 5.", "Gmsh 4."})
+    EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
+}
+
+// Faces named in the STEP file name their groups; faces of one name share a group.
+TEST(Cli, NamedStepFacesNameTheirGroups) {
+  std::string step = slurp(std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s01o_cube.step");
+  for (int k = 0; k < 2; ++k) {
+    const auto at = step.find("ADVANCED_FACE(''");
+    ASSERT_NE(at, std::string::npos);
+    step.replace(at, 16, "ADVANCED_FACE('inlet wall'");
+  }
+  const fs::path in = fs::temp_directory_path() / ("mhx_named_" + std::to_string(::getpid()) + ".step");
+  std::ofstream(in) << step;
+  const fs::path out = fresh_dir("named");
+  const Result r = run("run " + in.string() + " -q -o " + out.string());
+  fs::remove(in);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto& surfaces = rep["hex"]["groups"]["surfaces"];
+  ASSERT_EQ(surfaces.size(), 5u);
+  int named = 0;
+  for (const auto& g : surfaces)
+    if (g["name"] == "inlet_wall") {
+      ++named;
+      EXPECT_EQ(g["faces"].size(), 2u);
+    } else {
+      EXPECT_EQ(g["name"].get<std::string>().rfind("face_", 0), 0u) << g["name"];
+    }
+  EXPECT_EQ(named, 1);
+  EXPECT_NE(slurp(out / "mesh.msh").find("\"inlet_wall\""), std::string::npos);
 }
 
 // A model the medial route cannot decompose yet (HexMe s04o, a tetrahedron: no partition

@@ -1,4 +1,4 @@
-// Hex meshes of built-in models: smoothing, both meshers, Gmsh reading mesh.msh back, swept
+// Hex meshes of built-in models: smoothing, both meshers, Gmsh reading the mesh files back, swept
 // blocks next to mapped ones, twisted sweeps, strong diffusion.
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@
 #include "geometry/geometry.h"
 #include "geometry/ruled_faces.h"
 #include "hexmesh/block_mesher.h"
+#include "hexmesh/export.h"
 #include "hexmesh/sweep_mesher.h"
 #include "pipeline_cache.h"
 #include "test_support.h"
@@ -49,24 +50,53 @@ TEST(HexMeshMeshers, StructuredAndGmshAgreeOnTheLBracket) {
   EXPECT_EQ(g.curve_classes, run.mesh->curve_classes);
 }
 
-// mesh.msh opens in Gmsh with every hex and one physical volume per block.
-TEST(HexMeshOutput, GmshReadsTheMeshBack) {
+// The files Gmsh reads back (MSH 4.1 and 2.2, UNV, BDF) hold every hex once, and the MSH files
+// every group: a physical volume per block and, but in MSH 2.2, the solid; a physical surface
+// per surface group with its quads, a physical curve per curve group with its lines.
+TEST(HexMeshOutput, GmshReadsEveryFormatBack) {
   const auto& run = pipeline_run("builtin:half_disc");
   ASSERT_TRUE(run.mesh.has_value());
-  for (double version : {4.1, 2.2}) {
-    const auto path = test::temp_path("mesh-" + std::to_string(version) + ".msh");
-    std::ofstream(path) << hexmesh::write_msh(run.mesh->mesh, version);
+  const auto& g = run.groups;
+  size_t quads = 0, lines = 0;
+  for (const auto& s : g.surfaces) quads += s.quads.size();
+  for (const auto& c : g.curves) lines += c.lines.size();
+  ASSERT_GT(g.surfaces.size(), 0u);
+  ASSERT_GT(g.curves.size(), 0u);
+  for (const auto f : {hexmesh::MeshFormat::Msh41, hexmesh::MeshFormat::Msh22, hexmesh::MeshFormat::Unv,
+                       hexmesh::MeshFormat::Bdf}) {
+    const auto dir = test::temp_path(std::string("formats-") + to_string(f));
+    std::filesystem::create_directories(dir);
+    hexmesh::write_mesh_files(dir, run.mesh->mesh, g, {f});
     gmsh::initialize(0, nullptr, false);
     gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::open(path.string());
-    std::vector<std::size_t> tags, nodes;
-    gmsh::model::mesh::getElementsByType(5, tags, nodes);
-    gmsh::vectorpair groups;
-    gmsh::model::getPhysicalGroups(groups, 3);
+    gmsh::open((dir / hexmesh::file_name(f)).string());
+    auto count = [](int type) {
+      std::vector<std::size_t> tags, nodes;
+      gmsh::model::mesh::getElementsByType(type, tags, nodes);
+      return tags.size();
+    };
+    const size_t hexes = count(5), quad_count = count(3), line_count = count(1);
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coords, params;
+    gmsh::model::mesh::getNodes(node_tags, coords, params);
+    gmsh::vectorpair volumes, surfaces, curves;
+    gmsh::model::getPhysicalGroups(volumes, 3);
+    gmsh::model::getPhysicalGroups(surfaces, 2);
+    gmsh::model::getPhysicalGroups(curves, 1);
+    std::string first_surface;
+    if (!surfaces.empty()) gmsh::model::getPhysicalName(2, surfaces[0].second, first_surface);
     gmsh::finalize();
-    std::filesystem::remove(path);
-    EXPECT_EQ(tags.size(), run.mesh->mesh.hexes.size()) << "version " << version;
-    EXPECT_EQ(groups.size(), run.blocks.blocks.size()) << "version " << version;
+    std::filesystem::remove_all(dir);
+    const char* name = to_string(f);
+    EXPECT_EQ(hexes, run.mesh->mesh.hexes.size()) << name;
+    EXPECT_EQ(node_tags.size(), run.mesh->mesh.nodes.size()) << name;
+    if (f == hexmesh::MeshFormat::Unv || f == hexmesh::MeshFormat::Bdf) continue;
+    EXPECT_EQ(quad_count, quads) << name;
+    EXPECT_EQ(line_count, lines) << name;
+    EXPECT_EQ(volumes.size(), run.blocks.blocks.size() + (f == hexmesh::MeshFormat::Msh41 ? 1 : 0)) << name;
+    EXPECT_EQ(surfaces.size(), g.surfaces.size()) << name;
+    EXPECT_EQ(curves.size(), g.curves.size()) << name;
+    EXPECT_EQ(first_surface, g.surfaces[0].name) << name;
   }
 }
 

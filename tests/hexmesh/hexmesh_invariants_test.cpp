@@ -116,5 +116,47 @@ TEST_P(HexMeshOnModel, AllHexConformalAndFaithful) {
     }
 }
 
+// The mesh's groups for solvers: every outer quad on a CAD face, each face's group covering its
+// area, and along every CAD edge a chain of mesh edges as long as the edge.
+TEST_P(HexMeshOnModel, GroupsFollowTheCadFacesAndEdges) {
+  const auto& run = pipeline_run(GetParam().input);
+  ASSERT_TRUE(run.mesh.has_value());
+  const auto& g = run.groups;
+  const auto& b = run.boundary;
+  const auto& m = run.mesh->mesh;
+  EXPECT_EQ(g.unassigned_quads, 0);
+  EXPECT_EQ(g.blocks, static_cast<int>(run.blocks.blocks.size()));
+  size_t quads = 0;
+  std::set<FaceId> grouped;
+  for (const auto& s : g.surfaces) {
+    quads += s.quads.size();
+    double area = 0, cad = 0;
+    for (const auto& q : s.quads) {
+      const geometry::Vec3 d02 = m.nodes[q[2]] - m.nodes[q[0]];
+      area += 0.5 * (d02.cross(m.nodes[q[1]] - m.nodes[q[0]]).norm() + d02.cross(m.nodes[q[3]] - m.nodes[q[0]]).norm());
+      // Outward: the normal points away from the solid.
+      const geometry::Vec3 c = (m.nodes[q[0]] + m.nodes[q[1]] + m.nodes[q[2]] + m.nodes[q[3]]) / 4;
+      const geometry::Vec3 n = d02.cross(m.nodes[q[3]] - m.nodes[q[1]]);
+      EXPECT_FALSE(test::exact_of(GetParam().input).is_inside(c + 1e-3 * b.diagonal * n.normalized())) << s.name;
+    }
+    for (const FaceId f : s.faces) {
+      cad += b.face(f).area;
+      grouped.insert(f);
+    }
+    EXPECT_NEAR(area, cad, 0.02 * cad) << s.name;
+  }
+  EXPECT_EQ(quads, static_cast<size_t>(run.quality.boundary_quads));
+  EXPECT_EQ(grouped.size(), b.faces.size());
+  EXPECT_TRUE(g.edges_not_followed.empty()) << g.edges_not_followed.size() << " CAD edges not followed, first "
+                                            << (g.edges_not_followed.empty() ? -1 : g.edges_not_followed[0].value);
+  for (const auto& c : g.curves) {
+    double length = 0;
+    for (const auto& l : c.lines) length += (m.nodes[l[1]] - m.nodes[l[0]]).norm();
+    const double cad = b.edge(c.edge).length;
+    EXPECT_LE(length, cad * (1 + 1e-6)) << c.name << ": chords are no longer than their arcs";
+    EXPECT_GE(length, 0.99 * cad) << c.name;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, HexMeshOnModel, ::testing::ValuesIn(meshed_cases()),
                          [](const auto& info) { return test::model_name(info.param.input); });
