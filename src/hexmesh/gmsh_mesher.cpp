@@ -10,15 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <numeric>
 #include <numbers>
 #include <set>
-#include <sstream>
-#include <cstdlib>
-#include <unistd.h>
+#include <cstdio>
 
 #include "core/error.h"
 #include "decompose/occ_blocks.h"
