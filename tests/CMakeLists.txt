@@ -26,7 +26,7 @@ endfunction()
 
 mhx_unit_test(frames frames/sh_frame_test.cpp)
 mhx_unit_test(geometry geometry/geometry_test.cpp)
-mhx_unit_test(medial medial/point_grid_test.cpp)
+mhx_unit_test(medial medial/point_grid_test.cpp medial/triangulate_2d_test.cpp)
 mhx_unit_test(crossfield crossfield/cross_field_test.cpp)
 mhx_unit_test(network network/frame_turning_test.cpp)
 mhx_unit_test(partition partition/crossings_test.cpp)

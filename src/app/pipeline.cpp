@@ -31,9 +31,7 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace
-
-Run run_medial(const std::string& input, const Options& options, const Context& ctx) {
+Run medial_stages(const std::string& input, const Options& options, const Context& ctx) {
   Run run;
   nlohmann::json& r = run.report;
   r["input"] = input;
@@ -79,8 +77,11 @@ Run run_medial(const std::string& input, const Options& options, const Context& 
   const medial::MedialCheck check = medial::check_medial(m, exact, b.diagonal, options.check_stride);
   int remeshed = 0;
   for (const auto& s : m.surfaces) remeshed += s.remeshed;
+  nlohmann::json unmeshed = nlohmann::json::array();
+  for (const auto& u : m.unmeshed_footprints) unmeshed.push_back({{"face", u.face.value}, {"reason", u.reason}});
   r["medial"].update({{"surfaces", m.surfaces.size()},
                  {"remeshed_surfaces", remeshed},
+                 {"unmeshed_footprints", unmeshed},
                  {"edges", m.edges.size()},
                  {"vertices", m.vertices.size()},
                  {"points", m.points.size()},
@@ -106,7 +107,7 @@ Run run_medial(const std::string& input, const Options& options, const Context& 
   return run;
 }
 
-void add_fields(Run& run, const Options& options, const Context& ctx) {
+void fields_stages(Run& run, const Options& options, const Context& ctx) {
   const auto& mo = run.medial;
   const auto& b = run.boundary;
   nlohmann::json& r = run.report;
@@ -162,7 +163,7 @@ void add_fields(Run& run, const Options& options, const Context& ctx) {
                         {"border_points", sg.border_points}};
 }
 
-void add_network(Run& run, const Options& options, const Context& ctx) {
+void network_stages(Run& run, const Options& options, const Context& ctx) {
   const auto& mo = run.medial;
   const auto& b = run.boundary;
   nlohmann::json& r = run.report;
@@ -237,6 +238,20 @@ void add_network(Run& run, const Options& options, const Context& ctx) {
                                    {"worst_at", {ob.worst_at.x(), ob.worst_at.y(), ob.worst_at.z()}}};
   auto& crossing = r["partition"]["crossings"] = nlohmann::json::array();
   for (const auto& [a, b2] : run.partition.crossings) crossing.push_back({a.value, b2.value});
+}
+
+}  // namespace
+
+Run run_medial(const std::string& input, const Options& options, const Context& ctx) {
+  return in_stage("medial", [&] { return medial_stages(input, options, ctx); });
+}
+
+void add_fields(Run& run, const Options& options, const Context& ctx) {
+  in_stage("fields", [&] { fields_stages(run, options, ctx); });
+}
+
+void add_network(Run& run, const Options& options, const Context& ctx) {
+  in_stage("network", [&] { network_stages(run, options, ctx); });
 }
 
 Run run_fields(const std::string& input, const Options& options, const Context& ctx) {

@@ -10,6 +10,23 @@
 
 namespace mhx::app {
 
+/// \brief Runs `f`, a stage's work: a failure other than InputError and StageError (an exception a
+/// library threw: CGAL's checks, OpenCASCADE's, Gmsh's; memory running out) becomes
+/// StageError(stage, what it said), so that bad geometry ends in exit 4, never in exit 5 or a
+/// signal.
+template <class F>
+decltype(auto) in_stage(const std::string& stage, F&& f) {
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const StageError&) {
+    throw;
+  } catch (...) {
+    throw StageError(stage, geometry::library_failure_message(std::current_exception()));
+  }
+}
+
 /// \brief Stages 1–2 on `input` (a file or `builtin:…`): boundary model and medial object.
 /// Throws InputError / StageError (also for a degenerate medial object, unless
 /// `options.keep_degenerate`).

@@ -44,6 +44,25 @@ void report_routes(const std::vector<Route>& routes, const std::vector<RouteResu
   else if (results.front().regions) r["blocks"] = blocks_report(*results.front().regions);
 }
 
+/// The route's attempt; an exception a library threw in it (neither InputError nor StageError,
+/// which go on as they are) is its failure, so that the next route is still tried.
+RouteResult attempt(const Route& route, const RouteInput& in, const Options& options, const Context& ctx) {
+  try {
+    return route.attempt(in, options, ctx);
+  } catch (const InputError&) {
+    throw;
+  } catch (const StageError&) {
+    throw;
+  } catch (...) {
+    const StageError e(route.name, geometry::library_failure_message(std::current_exception()));
+    RouteResult out;
+    out.outcome = RouteOutcome::Failed;
+    out.reason = e.what();
+    out.error = e;
+    return out;
+  }
+}
+
 /// Stage 7: tries the routes in order and keeps the best mesh. A route is tried while no mesh is
 /// kept, or when the kept mesh is one uncut block and the route rivals it; it then replaces that
 /// mesh when it meshes better (`better`). Throws the first route's StageError when none meshes.
@@ -58,7 +77,7 @@ void run_routes(Run& run, const RouteInput& in, const Options& options, const Co
     if (chosen >= 0 && !(route.rivals_one_block && results[chosen].mesh->blocks.blocks.size() == 1)) continue;
     ctx.report(route.name, 0);
     const auto start = std::chrono::steady_clock::now();
-    RouteResult& res = results[i] = route.attempt(in, options, ctx);
+    RouteResult& res = results[i] = attempt(route, in, options, ctx);
     attempt_of[i] = static_cast<int>(run.routes.size());
     run.routes.push_back({route.name, res.outcome, res.reason,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});

@@ -2,6 +2,7 @@
 // model; exact closest-point queries on the CAD geometry. OpenCASCADE stays inside the .cpp files.
 #pragma once
 #include <filesystem>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,11 @@ class Solid {
 /// \brief Loads `spec`: a path ending in .step/.stp/.iges/.igs/.brep, or `builtin:NAME[:k=v,...]`.
 /// Throws InputError with one line naming the input and the problem.
 Solid load_solid(const std::string& spec, const Context& ctx = {});
+
+/// \brief What a failure a library threw says: OpenCASCADE's Standard_Failure (its message or
+/// type), a standard exception's what() (CGAL's checks among them), a thrown string, or that it
+/// was of an unknown kind.
+std::string library_failure_message(std::exception_ptr failure);
 
 /// \brief The version of OpenCASCADE medialhex was built with.
 std::string occ_version();

@@ -224,6 +224,25 @@ Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const
 
 std::string occ_version() { return OCC_VERSION_COMPLETE; }
 
+std::string library_failure_message(std::exception_ptr failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const Standard_Failure& e) {
+    const char* what = e.GetMessageString();
+    return std::string("OpenCASCADE failed: ") + (what && *what ? what : e.DynamicType()->Name());
+  } catch (const std::bad_alloc&) {
+    return "out of memory";
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (const std::string& e) {
+    return e;
+  } catch (const char* e) {
+    return e ? e : "a library failed";
+  } catch (...) {
+    return "a library failed with an exception of unknown kind";
+  }
+}
+
 void write_brep(const Solid& solid, const std::filesystem::path& path) {
   if (!BRepTools::Write(solid.impl().shape, path.string().c_str())) throw std::runtime_error("cannot write " + path.string());
 }

@@ -119,9 +119,26 @@ struct Mesh2d {
   std::vector<std::array<int, 3>> triangles;   ///< counter-clockwise
 };
 
+/// What came of triangulating a footprint's loops.
+enum class Footprint : std::uint8_t {
+  Meshed,      ///< `out` holds the triangulation
+  Degenerate,  ///< no loop of three points and some area is left after the repairs
+  NotFinite,   ///< a point is not a finite number
+  Crossing,    ///< two loop segments cross
+  Touching,    ///< two loop segments that are not neighbours touch, or come closer than the tolerance
+  Refinement,  ///< the refinement did not finish within its step cap
+  Lost,        ///< the triangles do not cover the loops' area (a failure of the library)
+};
+const char* to_string(Footprint f);
+
 /// Constrained Delaunay triangulation of the region inside `loops` (odd nesting), refined to
-/// edge length ≲ h and angles ≳ 20°. False if it produced nothing.
-bool triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops, double h, Mesh2d& out);
+/// edge length ≲ h and angles ≳ 20°. The loops are first repaired where that is safe, at a
+/// tolerance of 1e-9 of the coordinates' size (a point that close to the one before merged,
+/// back-and-forth spikes dropped, loops thinner than that dropped), then checked: what CGAL's
+/// mesher does not accept (crossing or touching segments, shared points, folds) is returned as
+/// such, not passed on.
+/// The triangles returned are counter-clockwise and cover the loops' area.
+Footprint triangulate_loops_2d(const std::vector<std::vector<Eigen::Vector2d>>& loops, double h, Mesh2d& out);
 
 /// Replaces the Voronoi-fan mesh of every sheet with a planar generator by a clean mesh of its
 /// footprint on that plane, lifted onto the exact sheet; sheets that cannot be re-meshed keep

@@ -93,6 +93,13 @@ struct MedialObject {
   /// Voronoi facets between a generator and one in its closure whose balls touch both at one
   /// foot (a concave edge and the corner at its end): no sheet, left out.
   int same_contact_facets = 0;
+  /// Faces whose footprint could not be triangulated, with why (their sheets keep the
+  /// Voronoi-facet fans).
+  struct UnmeshedFootprint {
+    FaceId face;
+    std::string reason;
+  };
+  std::vector<UnmeshedFootprint> unmeshed_footprints;
   MedialTimes times;                            ///< not part of the result: differs run to run
 };
 

@@ -103,7 +103,7 @@ struct FaceJob {
   Chart chart;
   std::vector<std::vector<Eigen::Vector2d>> loops;
   Mesh2d mesh;
-  bool meshed = false;
+  Footprint outcome = Footprint::Degenerate;
 };
 
 /// The faces that mesh some sheet of their own, each with its chart and its boundary loops in
@@ -138,22 +138,11 @@ std::vector<FaceJob> face_jobs(const MedialObject& mo, const geometry::BoundaryM
   return jobs;
 }
 
-/// Meshes every job's loops at edge length h, in parallel (CGAL alone); rethrows the first
-/// job's exception, if any (parallel_for's work must not throw).
+/// Meshes every job's loops at edge length h, in parallel (CGAL alone).
 void mesh_footprints(std::vector<FaceJob>& jobs, size_t workers, double h) {
-  std::vector<std::exception_ptr> failed(jobs.size());
   parallel_for(
-      jobs.size(), workers,
-      [&](size_t, size_t j) {
-        try {
-          jobs[j].meshed = triangulate_loops_2d(jobs[j].loops, h, jobs[j].mesh);
-        } catch (...) {
-          failed[j] = std::current_exception();
-        }
-      },
+      jobs.size(), workers, [&](size_t, size_t j) { jobs[j].outcome = triangulate_loops_2d(jobs[j].loops, h, jobs[j].mesh); },
       2);
-  for (const auto& f : failed)
-    if (f) std::rethrow_exception(f);
 }
 
 /// What the steps re-meshing one face A's sheets share.
@@ -623,7 +612,11 @@ void remesh_sheets(MedialObject& mo, const geometry::BoundaryModel& model, const
   mesh_footprints(jobs, refiners.size(), h);
   for (size_t job_index = 0; job_index < jobs.size(); ++job_index) {
     ctx.report("medial: re-meshing sheets", static_cast<double>(job_index) / jobs.size());
-    if (jobs[job_index].meshed) remesh_face(mo, model, refiners, jobs[job_index], by_pair, h, re);
+    if (jobs[job_index].outcome == Footprint::Meshed)
+      remesh_face(mo, model, refiners, jobs[job_index], by_pair, h, re);
+    else
+      mo.unmeshed_footprints.push_back({FaceId(mo.generators[jobs[job_index].ga].members[0]),
+                                        to_string(jobs[job_index].outcome)});
   }
   // Replace the fan-meshed sheets that were re-meshed; renumber the edge ↔ sheet links.
   replace_sheets(mo, re);
