@@ -1,7 +1,8 @@
 # Tests mirror src/: tests/<module>/ holds each module's tests. Three CTest labels:
 #   unit   one binary per module, linking only that module (test_<module>);
 #   model  the built-in models through the pipeline (test_models, with the every-model
-#          invariants instantiated on the built-in models, and test_cli);
+#          invariants instantiated on the built-in models, test_cli, and test_fuzz: the CLI on
+#          mutated STEP files);
 #   hexme  the HexMe STEP models through the pipeline (test_hexme, the same invariants on them).
 # Each binary runs as few processes as CTest needs to use both cores, so that every model's
 # pipeline result is computed once per process (tests/support/pipeline_cache.h).
@@ -60,6 +61,14 @@ target_compile_definitions(test_cli PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}"
 target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli medialhex)
 mhx_test(model.cli test_cli model 20)
+
+# medialhex on seeded mutations of STEP files: clean failure or success, never a crash or a hang.
+add_executable(test_fuzz app/fuzz_test.cpp)
+target_link_libraries(test_fuzz PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_fuzz PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}"
+                           MEDIALHEX_BINARY="$<TARGET_FILE:medialhex>")
+add_dependencies(test_fuzz medialhex)
+mhx_test(model.fuzz test_fuzz model 30)
 
 # No function in src/ over 150 lines, no source file over 800 (docs/architecture.md).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
