@@ -216,10 +216,26 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   std::ofstream(empty).close();
   std::ofstream(garbage) << "ISO-10303-21;\nnonsense\n";
   const std::string models = MEDIALHEX_MODELS_DIR;
+  // A STEP file with one vector entity deleted: a line refers to an entity that is not there.
+  const fs::path damaged = fs::temp_directory_path() / (own + "_damaged.step");
+  {
+    std::istringstream in(slurp(models + "/hexme/s04o_tetrahedron.step"));
+    std::ofstream out(damaged);
+    bool dropped = false;
+    for (std::string l; std::getline(in, l);) {
+      if (!dropped && l.find("= VECTOR(") != std::string::npos) {
+        dropped = true;
+        continue;
+      }
+      out << l << "\n";
+    }
+    ASSERT_TRUE(dropped);
+  }
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"/no/such/file.step", "file not found"},
       {empty.string(), "empty"},
       {garbage.string(), "STEP"},
+      {damaged.string(), "damaged STEP file"},
       {models + "/bad/open_shell.step", "open shell"},
       {models + "/bad/two_solids.step", "2 solids"},
       {models + "/bad/one_face.step", "no solid"},
@@ -244,6 +260,7 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   }
   fs::remove(empty);
   fs::remove(garbage);
+  fs::remove(damaged);
 }
 
 TEST(Cli, FailedRunKeepsThePreviousOutput) {
