@@ -8,10 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -31,7 +33,7 @@ namespace {
 // (most mutants reach the medial stage) and curved ones (other OpenCASCADE readers and checks).
 const char* const kModels[] = {"s01o_cube",  "s02o_prism",    "s03o_pentagon", "s04o_tetrahedron",
                                "s07o_notch", "s15o_cylinder", "s16o_torus"};
-constexpr int kMutantsPerModel = 21;  // 3 per kind
+constexpr int kMutantsPerModel = 35;  // 5 per kind; MHX_FUZZ_PER_MODEL=N runs N instead (a longer soak)
 constexpr size_t kParallel = 2;       // the machine's cores
 constexpr double kTimeLimitS = 60;    // per run; a mutant that takes longer is a hang
 const char* const kSpacing = "0.1";   // coarse: a valid mutant's medial object stays cheap
@@ -117,12 +119,16 @@ std::string swapped(const std::string& text, Token a, Token b) {
          text.substr(a.begin, a.end - a.begin) + text.substr(b.end);
 }
 
+/// Two tokens of different text exchanged (the first such pair of up to 100 draws).
 std::string swap_two(const std::string& text, const std::vector<Token>& tokens, std::mt19937& rng) {
-  if (tokens.size() < 2) return text;
-  const size_t a = below(rng, tokens.size());
-  size_t b = below(rng, tokens.size() - 1);
-  b += b >= a;
-  return swapped(text, tokens[a], tokens[b]);
+  auto token = [&](const Token& t) { return text.substr(t.begin, t.end - t.begin); };
+  for (int draw = 0; draw < 100 && tokens.size() >= 2; ++draw) {
+    const size_t a = below(rng, tokens.size());
+    size_t b = below(rng, tokens.size() - 1);
+    b += b >= a;
+    if (token(tokens[a]) != token(tokens[b])) return swapped(text, tokens[a], tokens[b]);
+  }
+  return text;
 }
 
 /// One real number scaled by 10^k (k in -12..12), set to zero or negated.
@@ -283,25 +289,29 @@ std::string problem(const Mutant& m, const Outcome& o) {
 }  // namespace
 
 TEST(Fuzz, MedialOnMutatedStepFilesFailsCleanlyOrSucceeds) {
+  // MHX_FUZZ_KEEP=1 keeps every mutant and its output, not only the failing ones.
+  const bool keep = std::getenv("MHX_FUZZ_KEEP") != nullptr;
+  const char* soak = std::getenv("MHX_FUZZ_PER_MODEL");
+  const int per_model = soak ? std::max(1, std::atoi(soak)) : kMutantsPerModel;
   const fs::path base = fs::temp_directory_path() / ("mhx_fuzz_" + std::to_string(::getpid()));
   fs::remove_all(base);
   std::vector<Mutant> mutants;
   for (size_t mi = 0; mi < std::size(kModels); ++mi) {
     const std::string text = slurp(fs::path(MEDIALHEX_MODELS_DIR) / "hexme" / (std::string(kModels[mi]) + ".step"));
     ASSERT_GT(text.size(), 1000u) << kModels[mi];
-    for (int i = 0; i < kMutantsPerModel; ++i) {
-      const uint32_t seed = static_cast<uint32_t>(1000 * mi + i + 1);
+    for (int i = 0; i < per_model; ++i) {
+      const uint32_t seed = static_cast<uint32_t>(100000 * mi + i + 1);
       Mutant m{kModels[mi], static_cast<Kind>(i % kKinds), seed,
                base / (std::string(kModels[mi]) + "_" + to_string(static_cast<Kind>(i % kKinds)) + "_" +
                        std::to_string(seed))};
       fs::create_directories(m.dir);
       const std::string mutant = mutate(text, m.kind, m.seed);
-      EXPECT_NE(mutant, text) << m.model << " " << to_string(m.kind) << " seed " << m.seed << " changed nothing";
+      EXPECT_TRUE(mutant != text) << m.model << " " << to_string(m.kind) << " seed " << m.seed << " changed nothing";
       std::ofstream(m.dir / "input.step", std::ios::binary) << mutant;
       mutants.push_back(m);
     }
   }
-  ASSERT_GE(mutants.size(), 100u);
+  ASSERT_GE(mutants.size(), std::min<size_t>(100, std::size(kModels) * per_model));
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Outcome> outcomes = run_all(mutants);
@@ -319,7 +329,7 @@ TEST(Fuzz, MedialOnMutatedStepFilesFailsCleanlyOrSucceeds) {
     ++tally[std::string(to_string(m.kind)) + ":" + end];
     const std::string why = problem(m, o);
     if (why.empty()) {
-      fs::remove_all(m.dir);
+      if (!keep) fs::remove_all(m.dir);
       continue;
     }
     const std::string err = slurp(m.dir / "stderr");
@@ -337,5 +347,5 @@ TEST(Fuzz, MedialOnMutatedStepFilesFailsCleanlyOrSucceeds) {
   // medialhex meshes, some are rejected as bad input.
   EXPECT_GT(codes[0], 0);
   EXPECT_GT(codes[3], 0);
-  if (!HasFailure()) fs::remove_all(base);
+  if (!HasFailure() && !keep) fs::remove_all(base);
 }
