@@ -11,10 +11,6 @@
 #include <BRepLib.hxx>
 #include <GProp_GProps.hxx>
 #include <IGESControl_Reader.hxx>
-#include <Interface_Check.hxx>
-#include <Interface_EntityIterator.hxx>
-#include <Interface_Graph.hxx>
-#include <Interface_InterfaceModel.hxx>
 #include <Interface_Static.hxx>
 #include <STEPControl_Reader.hxx>
 #include <ShapeFix_Shape.hxx>
@@ -23,9 +19,6 @@
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
 #include <Standard_Failure.hxx>
-#include <StepRepr_RepresentationRelationship.hxx>
-#include <StepShape_ShapeRepresentation.hxx>
-#include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
@@ -39,11 +32,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <vector>
 
 #include "core/error.h"
 #include "geometry/occ_solid.h"
+#include "geometry/step_read.h"
 
 namespace mhx::geometry {
 
@@ -83,66 +75,6 @@ TopoDS_Shape load_builtin(const std::string& spec) {
   return make_builtin(name, values);
 }
 
-/// `text` on one line: an error message is one line however the library worded it.
-std::string one_line(std::string text) {
-  std::replace_if(text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r' || c == '\t'; }, ' ');
-  return text;
-}
-
-/// Throws InputError if an entity the shape transfer reads was damaged in loading. OpenCASCADE
-/// loads an entity with a syntax error or a missing or wrongly typed reference, leaving that
-/// field null, and its STEP-to-shape translators dereference such fields unchecked (a crash,
-/// not an exception). The transfer reads what the shape representations and the relations
-/// between them reach (items, the geometry and topology below them, pcurves, context and
-/// units), so all of that is checked; damaged product data outside it is tolerated, as the
-/// transfer does without it.
-void check_step_entities(const STEPControl_Reader& reader) {
-  const Handle(Interface_InterfaceModel) model = reader.Model();
-  if (model.IsNull()) return;
-  const int n = model->NbEntities();
-  const Interface_Graph graph(model);
-  std::vector<char> seen(n + 1, 0);
-  std::vector<int> stack;
-  for (int i = 1; i <= n; ++i) {
-    const Handle(Standard_Transient)& e = model->Value(i);
-    if (e->IsKind(STANDARD_TYPE(StepShape_ShapeRepresentation)) ||
-        e->IsKind(STANDARD_TYPE(StepRepr_RepresentationRelationship))) {
-      seen[i] = 1;
-      stack.push_back(i);
-    }
-  }
-  int damaged = 0, first = 0;
-  while (!stack.empty()) {
-    const int i = stack.back();
-    stack.pop_back();
-    const Handle(Interface_Check)& check = model->Check(i, true);
-    if (!check.IsNull() && check->HasFailed()) {
-      ++damaged;
-      if (first == 0 || i < first) first = i;
-    }
-    for (Interface_EntityIterator it = graph.Shareds(model->Value(i)); it.More(); it.Next()) {
-      const int j = model->Number(it.Value());
-      if (j > 0 && !seen[j]) {
-        seen[j] = 1;
-        stack.push_back(j);
-      }
-    }
-  }
-  if (damaged == 0) return;
-  std::string why = std::string("damaged STEP file: entity ") + model->StringLabel(model->Value(first))->ToCString() +
-                    ": " + model->Check(first, true)->CFail(1);
-  if (damaged > 1) why += " (and " + std::to_string(damaged - 1) + " more)";
-  // The file's own first error (a syntax error, an unresolved reference) is the usual cause.
-  const Handle(Interface_Check)& global = model->GlobalCheck(true);
-  if (!global.IsNull() && global->HasFailed()) {
-    std::string cause = global->CFail(1);
-    const std::string parsing = "Undefined Parsing: ";
-    if (cause.rfind(parsing, 0) == 0) cause = cause.substr(parsing.size());
-    why += "; first file error: " + cause;
-  }
-  throw InputError(one_line(why));
-}
-
 TopoDS_Shape read_file(const std::string& path) {
   namespace fs = std::filesystem;
   // OpenCASCADE's readers print their own diagnostics; medialhex reports one line instead.
@@ -159,8 +91,7 @@ TopoDS_Shape read_file(const std::string& path) {
   TopoDS_Shape shape;
   if (ext == ".step" || ext == ".stp") {
     STEPControl_Reader reader;
-    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) throw InputError("not a readable STEP file");
-    check_step_entities(reader);
+    read_step(reader, path);
     if (reader.TransferRoots() == 0) throw InputError("STEP file holds no transferable shape");
     shape = reader.OneShape();
   } else if (ext == ".iges" || ext == ".igs") {

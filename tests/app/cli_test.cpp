@@ -51,6 +51,25 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+/// A copy of models/hexme/MODEL.step with the first line that starts with `from` replaced by
+/// `to` (dropped if `to` is empty), as NAME.step in the temporary folder; empty if no line does.
+fs::path edited_model(const std::string& model, const std::string& from, const std::string& to,
+                      const std::string& name) {
+  std::istringstream in(slurp(fs::path(MEDIALHEX_MODELS_DIR) / "hexme" / (model + ".step")));
+  const fs::path path = fs::temp_directory_path() / (name + ".step");
+  std::ofstream out(path);
+  bool edited = false;
+  for (std::string l; std::getline(in, l);) {
+    if (!edited && l.rfind(from, 0) == 0) {
+      edited = true;
+      if (to.empty()) continue;
+      l = to;
+    }
+    out << l << "\n";
+  }
+  return edited ? path : fs::path();
+}
+
 /// Lines of stderr that are errors (progress lines start with "[medialhex]").
 std::vector<std::string> error_lines(const std::string& err) {
   std::vector<std::string> lines;
@@ -216,26 +235,22 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   std::ofstream(empty).close();
   std::ofstream(garbage) << "ISO-10303-21;\nnonsense\n";
   const std::string models = MEDIALHEX_MODELS_DIR;
-  // A STEP file with one vector entity deleted: a line refers to an entity that is not there.
-  const fs::path damaged = fs::temp_directory_path() / (own + "_damaged.step");
-  {
-    std::istringstream in(slurp(models + "/hexme/s04o_tetrahedron.step"));
-    std::ofstream out(damaged);
-    bool dropped = false;
-    for (std::string l; std::getline(in, l);) {
-      if (!dropped && l.find("= VECTOR(") != std::string::npos) {
-        dropped = true;
-        continue;
-      }
-      out << l << "\n";
-    }
-    ASSERT_TRUE(dropped);
-  }
+  // Damaged STEP files, each a shipped model with one line edited, on which OpenCASCADE crashed:
+  // a line's vector deleted (a missing reference), an oriented edge made its own edge (a
+  // reference cycle), a component's shape given to the assembly (an assembly that contains itself).
+  const fs::path missing = edited_model("s04o_tetrahedron", "#88 = VECTOR(", "", own + "_missing");
+  const fs::path cycle = edited_model("s01o_cube", "#20 = ORIENTED_EDGE('',*,*,#21,.T.);",
+                                      "#20 = ORIENTED_EDGE('',*,*,#20,.T.);", own + "_cycle");
+  const fs::path nested = edited_model("s09o_bridge", "#2750 = PRODUCT_DEFINITION_SHAPE('','',#2751);",
+                                       "#2750 = PRODUCT_DEFINITION_SHAPE('','',#5);", own + "_nested");
+  for (const auto& p : {missing, cycle, nested}) ASSERT_FALSE(p.empty());
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"/no/such/file.step", "file not found"},
       {empty.string(), "empty"},
       {garbage.string(), "STEP"},
-      {damaged.string(), "damaged STEP file"},
+      {missing.string(), "damaged STEP file: Unresolved Reference"},
+      {cycle.string(), "entity #20 refers back to itself"},
+      {nested.string(), "assembly usage"},
       {models + "/bad/open_shell.step", "open shell"},
       {models + "/bad/two_solids.step", "2 solids"},
       {models + "/bad/one_face.step", "no solid"},
@@ -260,7 +275,7 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   }
   fs::remove(empty);
   fs::remove(garbage);
-  fs::remove(damaged);
+  for (const auto& p : {missing, cycle, nested}) fs::remove(p);
 }
 
 TEST(Cli, FailedRunKeepsThePreviousOutput) {
