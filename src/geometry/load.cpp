@@ -13,6 +13,7 @@
 #include <IGESControl_Reader.hxx>
 #include <Interface_Static.hxx>
 #include <STEPControl_Reader.hxx>
+#include <ShapeAnalysis_ShapeTolerance.hxx>
 #include <ShapeFix_Shape.hxx>
 #include <ShapeFix_Solid.hxx>
 #include <Message.hxx>
@@ -30,6 +31,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -43,6 +45,10 @@ Solid::Solid() = default;
 Solid::Solid(std::shared_ptr<const SolidImpl> impl) : impl_(std::move(impl)) {}
 
 namespace {
+
+/// Largest vertex or edge tolerance accepted, relative to the bounding-box diagonal: the shipped
+/// models stay below 2e-5, and the medial stage resolves features down to about 1e-4.
+constexpr double kMaxTolerance = 1e-3;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -157,6 +163,16 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
     const double diag = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
     if (!(diag > 1e-4)) throw InputError("solid is too small (bounding-box diagonal " + std::to_string(diag) + "; check the units)");
     if (diag > 1e8) throw InputError("solid is too large (bounding-box diagonal " + std::to_string(diag) + "; check the units)");
+    // OpenCASCADE bridges a gap it cannot close (a vertex off its edges, an edge off its faces)
+    // by growing that vertex's or edge's tolerance: the solid checks valid, but its faces do not
+    // meet, and the later stages, which work to a small fraction of the diagonal, fail on it.
+    const double tolerance = ShapeAnalysis_ShapeTolerance().Tolerance(solid, 1);
+    if (!(tolerance <= kMaxTolerance * diag)) {
+      char why[160];
+      std::snprintf(why, sizeof why, "faces do not meet: a vertex or edge tolerance of %.3g is %.2g of the "
+                    "bounding-box diagonal (at most %g)", tolerance, tolerance / diag, kMaxTolerance);
+      throw InputError(why);
+    }
     GProp_GProps props;
     BRepGProp::VolumeProperties(solid, props);
     double volume = props.Mass();

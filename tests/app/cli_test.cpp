@@ -235,15 +235,18 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   std::ofstream(empty).close();
   std::ofstream(garbage) << "ISO-10303-21;\nnonsense\n";
   const std::string models = MEDIALHEX_MODELS_DIR;
-  // Damaged STEP files, each a shipped model with one line edited, on which OpenCASCADE crashed:
-  // a line's vector deleted (a missing reference), an oriented edge made its own edge (a
-  // reference cycle), a component's shape given to the assembly (an assembly that contains itself).
+  // Damaged STEP files, each a shipped model with one line edited, on which OpenCASCADE crashed
+  // or ran out of memory: a line's vector deleted (a missing reference), an oriented edge made
+  // its own edge (a reference cycle), a component's shape given to the assembly (an assembly
+  // that contains itself), a vertex moved far off its edges (healed by a huge tolerance).
   const fs::path missing = edited_model("s04o_tetrahedron", "#88 = VECTOR(", "", own + "_missing");
   const fs::path cycle = edited_model("s01o_cube", "#20 = ORIENTED_EDGE('',*,*,#21,.T.);",
                                       "#20 = ORIENTED_EDGE('',*,*,#20,.T.);", own + "_cycle");
   const fs::path nested = edited_model("s09o_bridge", "#2750 = PRODUCT_DEFINITION_SHAPE('','',#2751);",
                                        "#2750 = PRODUCT_DEFINITION_SHAPE('','',#5);", own + "_nested");
-  for (const auto& p : {missing, cycle, nested}) ASSERT_FALSE(p.empty());
+  const fs::path far = edited_model("s11o_cube_cyl", "#203=CARTESIAN_POINT('',(7.5,12.5,15.));",
+                                    "#203=CARTESIAN_POINT('',(7.5,1.25E+07,15.));", own + "_far");
+  for (const auto& p : {missing, cycle, nested, far}) ASSERT_FALSE(p.empty());
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"/no/such/file.step", "file not found"},
       {empty.string(), "empty"},
@@ -251,6 +254,7 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
       {missing.string(), "damaged STEP file: Unresolved Reference"},
       {cycle.string(), "entity #20 refers back to itself"},
       {nested.string(), "assembly usage"},
+      {far.string(), "faces do not meet"},
       {models + "/bad/open_shell.step", "open shell"},
       {models + "/bad/two_solids.step", "2 solids"},
       {models + "/bad/one_face.step", "no solid"},
@@ -275,7 +279,7 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   }
   fs::remove(empty);
   fs::remove(garbage);
-  for (const auto& p : {missing, cycle, nested}) fs::remove(p);
+  for (const auto& p : {missing, cycle, nested, far}) fs::remove(p);
 }
 
 TEST(Cli, FailedRunKeepsThePreviousOutput) {
