@@ -30,10 +30,12 @@ namespace fs = std::filesystem;
 namespace {
 
 // Small models, so that a mutant that is still a valid solid meshes in seconds: planar ones
-// (most mutants reach the medial stage) and curved ones (other OpenCASCADE readers and checks).
-const char* const kModels[] = {"s01o_cube",  "s02o_prism",    "s03o_pentagon", "s04o_tetrahedron",
-                               "s07o_notch", "s15o_cylinder", "s16o_torus"};
-constexpr int kMutantsPerModel = 35;  // 5 per kind; MHX_FUZZ_PER_MODEL=N runs N instead (a longer soak)
+// (most mutants reach the medial stage), curved ones (pcurves, seams, other translators) and an
+// assembly (the product structure the transfer walks).
+const char* const kModels[] = {"s01o_cube",        "s03o_pentagon",      "s04o_tetrahedron", "s07o_notch",
+                               "s05o_cube_sphere", "s10o_cyl_cutsphere", "s11o_cube_cyl",    "s12o_cube_rounded_1",
+                               "s16o_torus",       "s09o_bridge"};
+constexpr int kMutantsPerModel = 28;  // 4 per kind; MHX_FUZZ_PER_MODEL=N runs N instead (a longer soak)
 constexpr size_t kParallel = 2;       // the machine's cores
 constexpr double kTimeLimitS = 60;    // per run; a mutant that takes longer is a hang
 const char* const kSpacing = "0.1";   // coarse: a valid mutant's medial object stays cheap
@@ -64,6 +66,13 @@ std::string slurp(const fs::path& p) {
 // Draws come from the raw std::mt19937 stream (not from <random>'s distributions, whose
 // algorithms differ between standard libraries), so that a seed names the same mutant everywhere.
 size_t below(std::mt19937& rng, size_t n) { return n == 0 ? 0 : rng() % n; }
+
+/// A model's first seed, from its name (FNV-1a): a mutant's seed does not depend on the list.
+uint32_t name_seed(const std::string& name) {
+  uint32_t h = 2166136261u;
+  for (unsigned char c : name) h = (h ^ c) * 16777619u;
+  return h;
+}
 
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -300,7 +309,7 @@ TEST(Fuzz, MedialOnMutatedStepFilesFailsCleanlyOrSucceeds) {
     const std::string text = slurp(fs::path(MEDIALHEX_MODELS_DIR) / "hexme" / (std::string(kModels[mi]) + ".step"));
     ASSERT_GT(text.size(), 1000u) << kModels[mi];
     for (int i = 0; i < per_model; ++i) {
-      const uint32_t seed = static_cast<uint32_t>(100000 * mi + i + 1);
+      const uint32_t seed = name_seed(kModels[mi]) + static_cast<uint32_t>(i);
       Mutant m{kModels[mi], static_cast<Kind>(i % kKinds), seed,
                base / (std::string(kModels[mi]) + "_" + to_string(static_cast<Kind>(i % kKinds)) + "_" +
                        std::to_string(seed))};
