@@ -275,7 +275,7 @@ std::string last_progress_line(const std::string& err) {
 
 /// What is wrong with a finished run, or "" if nothing.
 std::string problem(const Mutant& m, const Outcome& o) {
-  if (o.timed_out) return "timed out after " + std::to_string(kTimeLimitS) + " s";
+  if (o.timed_out) return "timed out after " + std::to_string(static_cast<int>(kTimeLimitS)) + " s";
   if (o.signalled) return std::string("killed by signal ") + std::to_string(o.code) + " (" + ::strsignal(o.code) + ")";
   if (o.code != 0 && o.code != 3 && o.code != 4) return "exit code " + std::to_string(o.code);
   for (const auto& e : fs::directory_iterator(m.dir))
