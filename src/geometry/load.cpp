@@ -13,6 +13,7 @@
 #include <GProp_GProps.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Static.hxx>
+#include <ShapeAnalysis_ShapeTolerance.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
@@ -32,6 +33,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <gp_Ax1.hxx>
@@ -39,6 +41,7 @@
 
 #include "core/error.h"
 #include "geometry/occ_solid.h"
+#include "geometry/step_read.h"
 
 namespace mhx::geometry {
 
@@ -46,6 +49,10 @@ Solid::Solid() = default;
 Solid::Solid(std::shared_ptr<const SolidImpl> impl) : impl_(std::move(impl)) {}
 
 namespace {
+
+/// Largest vertex or edge tolerance accepted, relative to the bounding-box diagonal: the shipped
+/// models stay below 2e-5, and the medial stage resolves features down to about 1e-4.
+constexpr double kMaxTolerance = 1e-3;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -117,7 +124,7 @@ ReadShape read_file(const std::string& path) {
   TopoDS_Shape& shape = out.shape;
   if (ext == ".step" || ext == ".stp") {
     STEPControl_Reader reader;
-    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) throw InputError("not a readable STEP file");
+    read_step(reader, path);
     if (reader.TransferRoots() == 0) throw InputError("STEP file holds no transferable shape");
     shape = reader.OneShape();
     out.face_names = step_face_names(reader, shape);
@@ -184,6 +191,16 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
     const double diag = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
     if (!(diag > 1e-4)) throw InputError("solid is too small (bounding-box diagonal " + std::to_string(diag) + "; check the units)");
     if (diag > 1e8) throw InputError("solid is too large (bounding-box diagonal " + std::to_string(diag) + "; check the units)");
+    // OpenCASCADE bridges a gap it cannot close (a vertex off its edges, an edge off its faces)
+    // by growing that vertex's or edge's tolerance: the solid checks valid, but its faces do not
+    // meet, and the later stages, which work to a small fraction of the diagonal, fail on it.
+    const double tolerance = ShapeAnalysis_ShapeTolerance().Tolerance(solid, 1);
+    if (!(tolerance <= kMaxTolerance * diag)) {
+      char why[160];
+      std::snprintf(why, sizeof why, "faces do not meet: a vertex or edge tolerance of %.3g is %.2g of the "
+                    "bounding-box diagonal (at most %g)", tolerance, tolerance / diag, kMaxTolerance);
+      throw InputError(why);
+    }
     GProp_GProps props;
     BRepGProp::VolumeProperties(solid, props);
     double volume = props.Mass();

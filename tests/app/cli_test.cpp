@@ -57,6 +57,25 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+/// A copy of models/hexme/MODEL.step with the first line that starts with `from` replaced by
+/// `to` (dropped if `to` is empty), as NAME.step in the temporary folder; empty if no line does.
+fs::path edited_model(const std::string& model, const std::string& from, const std::string& to,
+                      const std::string& name) {
+  std::istringstream in(slurp(fs::path(MEDIALHEX_MODELS_DIR) / "hexme" / (model + ".step")));
+  const fs::path path = fs::temp_directory_path() / (name + ".step");
+  std::ofstream out(path);
+  bool edited = false;
+  for (std::string l; std::getline(in, l);) {
+    if (!edited && l.rfind(from, 0) == 0) {
+      edited = true;
+      if (to.empty()) continue;
+      l = to;
+    }
+    out << l << "\n";
+  }
+  return edited ? path : fs::path();
+}
+
 /// Lines of stderr that are errors (progress lines start with "[medialhex]").
 std::vector<std::string> error_lines(const std::string& err) {
   std::vector<std::string> lines;
@@ -357,10 +376,26 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   std::ofstream(empty).close();
   std::ofstream(garbage) << "ISO-10303-21;\nnonsense\n";
   const std::string models = MEDIALHEX_MODELS_DIR;
+  // Damaged STEP files, each a shipped model with one line edited, on which OpenCASCADE crashed
+  // or ran out of memory: a line's vector deleted (a missing reference), an oriented edge made
+  // its own edge (a reference cycle), a component's shape given to the assembly (an assembly
+  // that contains itself), a vertex moved far off its edges (healed by a huge tolerance).
+  const fs::path missing = edited_model("s04o_tetrahedron", "#88 = VECTOR(", "", own + "_missing");
+  const fs::path cycle = edited_model("s01o_cube", "#20 = ORIENTED_EDGE('',*,*,#21,.T.);",
+                                      "#20 = ORIENTED_EDGE('',*,*,#20,.T.);", own + "_cycle");
+  const fs::path nested = edited_model("s09o_bridge", "#2750 = PRODUCT_DEFINITION_SHAPE('','',#2751);",
+                                       "#2750 = PRODUCT_DEFINITION_SHAPE('','',#5);", own + "_nested");
+  const fs::path far = edited_model("s11o_cube_cyl", "#203=CARTESIAN_POINT('',(7.5,12.5,15.));",
+                                    "#203=CARTESIAN_POINT('',(7.5,1.25E+07,15.));", own + "_far");
+  for (const auto& p : {missing, cycle, nested, far}) ASSERT_FALSE(p.empty());
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"/no/such/file.step", "file not found"},
       {empty.string(), "empty"},
       {garbage.string(), "STEP"},
+      {missing.string(), "damaged STEP file: Unresolved Reference"},
+      {cycle.string(), "entity #20 refers back to itself"},
+      {nested.string(), "assembly usage"},
+      {far.string(), "faces do not meet"},
       {models + "/bad/open_shell.step", "open shell"},
       {models + "/bad/two_solids.step", "2 solids"},
       {models + "/bad/one_face.step", "no solid"},
@@ -385,6 +420,7 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
   }
   fs::remove(empty);
   fs::remove(garbage);
+  for (const auto& p : {missing, cycle, nested, far}) fs::remove(p);
 }
 
 TEST(Cli, FailedRunKeepsThePreviousOutput) {
