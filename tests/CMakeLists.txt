@@ -25,6 +25,7 @@ function(mhx_unit_test module)
   mhx_test(unit.${module} test_${module} unit 1)
 endfunction()
 
+mhx_unit_test(core core/parallel_test.cpp)
 mhx_unit_test(frames frames/sh_frame_test.cpp)
 mhx_unit_test(geometry geometry/geometry_test.cpp)
 mhx_unit_test(medial medial/point_grid_test.cpp medial/triangulate_2d_test.cpp)
