@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MEDIALHEX_TESTS "Build the tests" ON)
 option(MEDIALHEX_BENCH "Build the benchmarks" OFF)
+option(MEDIALHEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCASCADE REQUIRED)
@@ -19,6 +20,15 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Sanitized build: any undefined behaviour aborts (no recovery), so that a report fails its test.
+# -O1 and frame pointers keep the stack traces exact at a bearable speed; _GLIBCXX_ASSERTIONS checks
+# std indexing that stays inside a container's capacity, which ASan cannot see. No float sanitizers:
+# CGAL's interval arithmetic divides by zero and overflows on purpose.
+if(MEDIALHEX_SANITIZE)
+  set(MHX_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${MHX_SANITIZE_FLAGS} -O1 -g -D_GLIBCXX_ASSERTIONS)
+  add_link_options(${MHX_SANITIZE_FLAGS})
+endif()
 
 # One library per pipeline stage (docs/architecture.md). OpenCASCADE only in geometry, decompose
 # and hexmesh; CGAL only in medial (voronoi.cpp, triangulate_2d.cpp); Gmsh only in hexmesh.

@@ -4,8 +4,10 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO ?= builtin:short_prism:n=5
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_LABELS ?= unit|model
 
-.PHONY: all deps configure build demo test bench compare clean
+.PHONY: all deps configure build demo test sanitize bench compare clean
 
 all: build
 
@@ -25,6 +27,13 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The unit and model tests under AddressSanitizer and UndefinedBehaviorSanitizer, in their own build
+# folder; any report fails its test (suppressions for third-party code: tests/sanitize/).
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEDIALHEX_SANITIZE=ON
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) -L '$(SANITIZE_LABELS)'
+
 # Runs every benchmark in bench/ and writes docs/benchmarks.md (generated: never edit it by hand).
 bench: configure
 	cmake --build $(BUILD) --target bench_medial bench_fields bench_network compare_gmsh -j $(JOBS)
@@ -36,4 +45,4 @@ compare: configure
 	python3 scripts/benchmarks.py --compare $(BUILD)
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) out

@@ -9,11 +9,24 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 set(MODELS_DIR "${PROJECT_SOURCE_DIR}/models")
 
+# Under MEDIALHEX_SANITIZE every test runs with the suppression files of tests/sanitize/ (only
+# reports from inside third-party libraries) and prints UBSan's stack with each report; the
+# timeout doubles, as model.pipeline alone takes 10 to 25 minutes there on 2 busy cores.
+set(TEST_TIMEOUT 1800)
+if(MEDIALHEX_SANITIZE)
+  set(TEST_TIMEOUT 3600)
+  set(SANITIZE_DIR "${PROJECT_SOURCE_DIR}/tests/sanitize")
+  set(SANITIZE_ENV
+      "ASAN_OPTIONS=check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1"
+      "LSAN_OPTIONS=suppressions=${SANITIZE_DIR}/lsan.supp:print_suppressions=0"
+      "UBSAN_OPTIONS=print_stacktrace=1:suppressions=${SANITIZE_DIR}/ubsan.supp")
+endif()
+
 # One CTest test running `target` (with gtest arguments ARGN), labelled `label`; COST orders
 # the longest first so that two cores finish together.
 function(mhx_test name target label cost)
   add_test(NAME ${name} COMMAND ${target} --gtest_brief=1 ${ARGN})
-  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 1800 COST ${cost})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${TEST_TIMEOUT} COST ${cost} ENVIRONMENT "${SANITIZE_ENV}")
 endfunction()
 
 function(mhx_unit_test module)
