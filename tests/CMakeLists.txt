@@ -80,7 +80,7 @@ mhx_test(model.cli test_cli model 20)
 find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME model.formats COMMAND ${SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/app/formats_read_back.py
          $<TARGET_FILE:medialhex>)
-set_tests_properties(model.formats PROPERTIES LABELS model COST 5)
+set_tests_properties(model.formats PROPERTIES LABELS model COST 5 ENVIRONMENT "${SANITIZE_ENV}")
 
 # medialhex on seeded mutations of STEP files: clean failure or success, never a crash or a hang.
 add_executable(test_fuzz app/fuzz_test.cpp)
