@@ -40,7 +40,11 @@ endfunction()
 
 mhx_unit_test(core core/parallel_test.cpp)
 mhx_unit_test(frames frames/sh_frame_test.cpp)
-mhx_unit_test(geometry geometry/geometry_test.cpp)
+mhx_unit_test(geometry geometry/geometry_test.cpp geometry/canonical_test.cpp)
+# canonical_test builds its solids with OpenCASCADE, as the geometry module does.
+target_include_directories(test_geometry SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(test_geometry PRIVATE TKernel TKMath TKBRep TKTopAlgo TKPrim TKBO TKBool TKFillet TKGeomBase
+                      TKGeomAlgo TKG3d TKG2d TKShHealing)
 mhx_unit_test(medial medial/point_grid_test.cpp medial/triangulate_2d_test.cpp)
 mhx_unit_test(crossfield crossfield/cross_field_test.cpp)
 mhx_unit_test(network network/frame_turning_test.cpp)
