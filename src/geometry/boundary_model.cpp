@@ -170,12 +170,15 @@ BoundaryModel build_boundary_model(const Solid& solid, const BoundaryParams& par
   model.name = solid.name;
   model.bbox = bbox_of(shape);
   model.diagonal = model.bbox.diagonal().norm();
+  model.equivalent_diagonal = equivalent_diagonal(solid);
   {
+    // Adaptive integration (relative error 1e-7): the fixed-order one is off by up to 1 % on
+    // B-spline faces, more than the mesh's volume may be.
     GProp_GProps props;
-    BRepGProp::VolumeProperties(shape, props);
+    BRepGProp::VolumeProperties(shape, props, 1e-7);
     model.volume = std::abs(props.Mass());
     GProp_GProps sprops;
-    BRepGProp::SurfaceProperties(shape, sprops);
+    BRepGProp::SurfaceProperties(shape, sprops, 1e-7);
     model.area = sprops.Mass();
   }
 

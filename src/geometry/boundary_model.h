@@ -69,7 +69,10 @@ struct BoundaryModel {
   std::vector<BoundaryVertex> vertices;
   BoundaryMesh mesh;
   Box3 bbox;
-  double diagonal = 0;                    ///< bounding-box diagonal (model units)
+  double diagonal = 0;                    ///< bounding-box diagonal: the scale of the tolerances
+  /// The diagonal of the solid's equivalent box (geometry::equivalent_diagonal): the bounding-box
+  /// diagonal for a box, and unchanged when the solid turns; the default hex size is a 25th of it.
+  double equivalent_diagonal = 0;
   double volume = 0;                      ///< solid volume (model units³)
   double area = 0;                        ///< boundary area
 

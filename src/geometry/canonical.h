@@ -5,14 +5,9 @@
 #pragma once
 #include <TopoDS_Shape.hxx>
 
-namespace mhx::geometry {
+#include "geometry/geometry.h"
 
-/// \brief What recognise_canonical_faces replaced: the number of faces put on each kind of
-/// elementary surface.
-struct Recognised {
-  int planes = 0, cylinders = 0, cones = 0, spheres = 0, tori = 0;
-  int total() const { return planes + cylinders + cones + spheres + tori; }
-};
+namespace mhx::geometry {
 
 /// \brief `solid` with every B-spline or Bezier face (also under a rectangular trim) that lies
 /// within `tolerance` of a plane, cylinder, cone, sphere or torus put on that surface, its

@@ -9,10 +9,18 @@
 
 #include "core/context.h"
 #include "geometry/boundary_model.h"
+#include "geometry/normalisation.h"
 
 namespace mhx::geometry {
 
 struct SolidImpl;
+
+/// \brief What recognise_canonical_faces replaced: the number of faces put on each kind of
+/// elementary surface.
+struct Recognised {
+  int planes = 0, cylinders = 0, cones = 0, spheres = 0, tori = 0;
+  int total() const { return planes + cylinders + cones + spheres + tori; }
+};
 
 /// \brief One closed, valid solid. Opaque handle (copies share the shape).
 class Solid {
@@ -22,6 +30,10 @@ class Solid {
   const SolidImpl& impl() const { return *impl_; }
   std::shared_ptr<const SolidImpl> shared() const { return impl_; }
   std::string name;
+  /// How the stored shape maps to the model as loaded (identity unless normalised()).
+  Normalisation normalisation;
+  /// The B-spline faces normalised() put back on elementary surfaces.
+  Recognised recognised;
 
  private:
   std::shared_ptr<const SolidImpl> impl_;
@@ -30,6 +42,32 @@ class Solid {
 /// \brief Loads `spec`: a path ending in .step/.stp/.iges/.igs/.brep, or `builtin:NAME[:k=v,...]`.
 /// Throws InputError with one line naming the input and the problem.
 Solid load_solid(const std::string& spec, const Context& ctx = {});
+
+/// \brief The diameter of the solid's equivalent box: the box with its centre of mass and its
+/// second moments of volume. It equals the diagonal of a box, and it does not change when the
+/// solid turns (the bounding box's diagonal does): the pipeline's length scale.
+double equivalent_diagonal(const Solid& solid);
+
+/// Equivalent diagonals in model units within which a solid keeps its size: OpenCASCADE's fixed
+/// tolerances (Precision::Confusion() = 1e-7) suit parts of 1 to 1000 units (millimetres).
+constexpr double kWorkingRange[2] = {1, 1000};
+/// Outside that range a solid is scaled to this equivalent diagonal, within a factor √2.
+constexpr double kNormalisedDiagonal = 128;
+/// A solid whose centre of mass is farther from the origin than this many equivalent diagonals
+/// is moved near it.
+constexpr double kFarFromOrigin = 8;
+
+/// Largest distance, relative to the equivalent diagonal, at which normalised() takes a B-spline
+/// face for a plane, cylinder, cone, sphere or torus.
+constexpr double kCanonicalTolerance = 1e-6;
+
+/// \brief The solid, when its equivalent diagonal is outside kWorkingRange, scaled by the power
+/// of two that brings it nearest to kNormalisedDiagonal; when it is far from the origin, moved
+/// near it by a multiple of a power of two (`normalisation` maps it back). Both are exact in
+/// floating point: the normalised solid has the model's digits. With its B-spline
+/// faces that are canonical surfaces within kCanonicalTolerance put on them (`recognised`).
+/// Face names follow.
+Solid normalised(const Solid& solid);
 
 /// \brief What a failure a library threw says: OpenCASCADE's Standard_Failure (its message or
 /// type), a standard exception's what() (CGAL's checks among them), a thrown string, or that it
@@ -43,10 +81,25 @@ std::string occ_version();
 /// std::runtime_error on failure.
 void write_brep(const Solid& solid, const std::filesystem::path& path);
 
+/// \brief How a solid is moved, scaled or stored anew (tests and benchmarks of invariance).
+struct Transform {
+  double scale = 1;                                  ///< about the origin, first
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< then rotated by `angle` (radians)
+  double angle = 0;                                  ///< about `axis` through the origin
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();   ///< then translated
+  bool bsplines = false;  ///< every face and edge stored as a B-spline (BRepBuilderAPI_NurbsConvert)
+};
+
+/// \brief The solid transformed by `t`, its geometry copied, so that it carries no location:
+/// planes stay planes and cylinders cylinders unless `t.bsplines`.
+Solid transformed(const Solid& solid, const Transform& t);
+
 /// \brief The solid moved rigidly: rotated by `angle` (radians) about the axis `axis` through
 /// the origin, then translated by `shift`. The same shape to every later stage but for the last
 /// digits of its coordinates (tests of invariance and robustness).
-Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const Eigen::Vector3d& shift);
+inline Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const Eigen::Vector3d& shift) {
+  return transformed(solid, Transform{1, axis, angle, shift, false});
+}
 
 struct BoundaryParams {
   /// Edges whose face normals differ by less than this are smooth (tangent-continuous), degrees.

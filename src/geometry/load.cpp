@@ -2,6 +2,7 @@
 // turn bad input into one clear error line (missing, empty, garbage, no solid, several, zero volume).
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeSolid.hxx>
+#include <BRepBuilderAPI_NurbsConvert.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepCheck_Shell.hxx>
@@ -24,7 +25,9 @@
 #include <Standard_Version.hxx>
 #include <StepRepr_RepresentationItem.hxx>
 #include <TCollection_HAsciiString.hxx>
+#include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
@@ -37,9 +40,11 @@
 #include <filesystem>
 #include <fstream>
 #include <gp_Ax1.hxx>
+#include <gp_Mat.hxx>
 #include <gp_Trsf.hxx>
 
 #include "core/error.h"
+#include "geometry/canonical.h"
 #include "geometry/occ_solid.h"
 #include "geometry/step_read.h"
 
@@ -225,17 +230,92 @@ Solid load_solid(const std::string& spec, const Context& ctx) {
   }
 }
 
-Solid moved(const Solid& solid, const Eigen::Vector3d& axis, double angle, const Eigen::Vector3d& shift) {
-  gp_Trsf rotation, translation;
-  rotation.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(axis.x(), axis.y(), axis.z())), angle);
-  translation.SetTranslation(gp_Vec(shift.x(), shift.y(), shift.z()));
+Solid transformed(const Solid& solid, const Transform& t) {
+  gp_Trsf scaling, rotation, translation;
+  if (t.scale != 1) scaling.SetScale(gp_Pnt(0, 0, 0), t.scale);
+  if (t.angle != 0) rotation.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(t.axis.x(), t.axis.y(), t.axis.z())), t.angle);
+  translation.SetTranslation(gp_Vec(t.shift.x(), t.shift.y(), t.shift.z()));
   // Copy the geometry, so that the result carries no location that the later stages would
   // have to apply.
-  const TopoDS_Shape shape = BRepBuilderAPI_Transform(solid.impl().shape, translation * rotation, true).Shape();
+  TopoDS_Shape shape = BRepBuilderAPI_Transform(solid.impl().shape, translation * rotation * scaling, true).Shape();
+  if (t.bsplines) shape = BRepBuilderAPI_NurbsConvert(shape, true).Shape();
   auto impl = std::make_shared<SolidImpl>();
   impl->shape = shape;
   Solid out(impl);
   out.name = solid.name;
+  return out;
+}
+
+namespace {
+
+struct Moments {
+  Vec3 centre;
+  double diagonal;
+};
+
+/// Centre of mass and equivalent diagonal: for a box a × b × c the mean squared distance of its
+/// volume from the centre is (a² + b² + c²) / 12, so the diagonal is √(12 · that mean); the
+/// inertia matrix's trace is twice the volume's integral of that squared distance.
+Moments moments_of(const TopoDS_Shape& shape) {
+  // The adaptive integration (relative error 1e-7): the fixed-order one is off by up to 1 %
+  // on B-spline faces, and the scale must not depend on how the faces are stored.
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(shape, props, 1e-7);
+  const gp_Pnt c = props.CentreOfMass();
+  const gp_Mat inertia = props.MatrixOfInertia();
+  const double trace = inertia(1, 1) + inertia(2, 2) + inertia(3, 3);
+  return {Vec3(c.X(), c.Y(), c.Z()), std::sqrt(6 * trace / std::abs(props.Mass()))};
+}
+
+}  // namespace
+
+TopoDS_Shape in_model_units(const TopoDS_Shape& shape, const Normalisation& n) {
+  if (n.identity()) return shape;
+  gp_Trsf scaling, shift;
+  scaling.SetScale(gp_Pnt(0, 0, 0), 1 / n.scale);
+  shift.SetTranslation(gp_Vec(n.centre.x(), n.centre.y(), n.centre.z()));
+  return BRepBuilderAPI_Transform(shape, shift * scaling, true).Shape();
+}
+
+double equivalent_diagonal(const Solid& solid) { return moments_of(solid.impl().shape).diagonal; }
+
+Solid normalised(const Solid& solid) {
+  const Moments m = moments_of(solid.impl().shape);
+  // Exact in floating point, so that the copy keeps the model's digits: a power-of-two scale,
+  // and a shift by the centre rounded to a multiple of the power of two above the diagonal.
+  // Only out of the range where the libraries' fixed tolerances suit the part: the pipeline's
+  // choices on a part in range hang on those tolerances' ratio to it, and stay as they are.
+  const bool small = m.diagonal < kWorkingRange[0], large = m.diagonal > kWorkingRange[1];
+  const double scale = small || large ? std::exp2(std::round(std::log2(kNormalisedDiagonal / m.diagonal))) : 1;
+  const double cell = std::exp2(std::ceil(std::log2(m.diagonal)));
+  const bool far = m.centre.norm() > kFarFromOrigin * m.diagonal;
+  const Vec3 centre = far ? Vec3((m.centre / cell).array().round().matrix() * cell) : Vec3::Zero();
+  gp_Trsf shift, scaling;
+  shift.SetTranslation(gp_Vec(-centre.x(), -centre.y(), -centre.z()));
+  scaling.SetScale(gp_Pnt(0, 0, 0), scale);
+  BRepBuilderAPI_Transform transform(solid.impl().shape, scaling * shift, true);
+  TopoDS_Shape moved = transform.Shape();
+  // A triangulation the file carried (BREP files do) or an earlier stage left would be kept by
+  // the boundary model's mesher where it is fine enough: drop it, so that the samples follow
+  // from the geometry alone.
+  BRepTools::Clean(moved);
+  Recognised recognised;
+  auto impl = std::make_shared<SolidImpl>();
+  impl->shape = recognise_canonical_faces(moved, kCanonicalTolerance * m.diagonal * scale, recognised);
+  // The rebuilt solid has the same faces in the same order: names follow by index.
+  TopTools_IndexedMapOfShape moved_faces, faces;
+  TopExp::MapShapes(moved, TopAbs_FACE, moved_faces);
+  TopExp::MapShapes(impl->shape, TopAbs_FACE, faces);
+  for (const auto& [face, name] : solid.impl().face_names)
+    if (const int i = moved_faces.FindIndex(transform.ModifiedShape(face)); i > 0 && i <= faces.Extent())
+      impl->face_names.emplace_back(faces(i), name);
+  Solid out(impl);
+  out.name = solid.name;
+  out.recognised = recognised;
+  // Composed with the solid's own: model = c0 + (centre + stored / s) / s0.
+  const Normalisation& before = solid.normalisation;
+  out.normalisation.centre = before.to_model(centre);
+  out.normalisation.scale = before.scale * scale;
   return out;
 }
 

@@ -18,6 +18,10 @@ struct SolidImpl {
   std::vector<std::pair<TopoDS_Shape, std::string>> face_names;
 };
 
+/// `shape`, stored as normalised by `n`, in the model's own coordinates (a copy; `shape` itself
+/// when `n` is the identity).
+TopoDS_Shape in_model_units(const TopoDS_Shape& shape, const Normalisation& n);
+
 /// Builds built-in model `name` with `values` overriding defaults. Throws InputError.
 TopoDS_Shape make_builtin(const std::string& name, const std::map<std::string, double>& values);
 

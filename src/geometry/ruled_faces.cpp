@@ -2,6 +2,7 @@
 #include "geometry/ruled_faces.h"
 
 #include "geometry/occ_faces.h"
+#include "geometry/occ_solid.h"
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -64,12 +65,12 @@ double FaceSet::area() const {
   return a;
 }
 
-void FaceSet::write_brep(const std::filesystem::path& path) const {
+void FaceSet::write_brep(const std::filesystem::path& path, const Normalisation& to_model) const {
   BRep_Builder builder;
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
   for (const auto& f : impl_->faces) builder.Add(compound, f);
-  if (!BRepTools::Write(compound, path.string().c_str())) throw std::runtime_error("cannot write " + path.string());
+  if (!BRepTools::Write(in_model_units(compound, to_model), path.string().c_str())) throw std::runtime_error("cannot write " + path.string());
 }
 
 namespace {

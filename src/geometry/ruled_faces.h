@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/normalisation.h"
+
 namespace mhx::geometry {
 
 /// \brief Two polylines with the same number of points; point i of one is ruled to point i of
@@ -36,8 +38,9 @@ class FaceSet {
   int planar() const;
   /// Total area (BRepGProp) of the faces.
   double area() const;
-  /// Writes the faces as one compound in BREP format. Throws std::runtime_error on failure.
-  void write_brep(const std::filesystem::path& path) const;
+  /// Writes the faces as one compound in BREP format, mapped to model units by `to_model`.
+  /// Throws std::runtime_error on failure.
+  void write_brep(const std::filesystem::path& path, const Normalisation& to_model = {}) const;
 
  private:
   std::shared_ptr<const FaceSetImpl> impl_;

@@ -1,6 +1,7 @@
 // Stage 1: loading, built-in models, boundary model (ids, adjacency, convexity), bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -416,4 +417,54 @@ TEST(RuledFaces, FanOntoOnePointIsPlanarTriangles) {
   const FaceSet ruled = make_ruled_faces({wide}, nullptr, 1e-3);
   ASSERT_EQ(ruled.size(), 1u);
   EXPECT_EQ(ruled.planar(), 0);
+}
+
+// The default hex size follows the equivalent diagonal: for a box it is the box's diagonal,
+// and it stays when the solid turns (the bounding box's does not).
+TEST(Normalisation, EquivalentDiagonalIsTheBoxDiagonalAndStaysWhenTheSolidTurns) {
+  EXPECT_NEAR(equivalent_diagonal(load_solid("builtin:box:lx=6,ly=4,lz=2")), std::sqrt(36.0 + 16 + 4), 1e-9);
+  Transform turn;
+  turn.axis = Eigen::Vector3d(1, 2, 3).normalized();
+  turn.angle = 0.7;
+  for (const std::string& spec : test::builtin_specs()) {
+    const Solid solid = load_solid(spec);
+    const Solid turned = transformed(solid, turn);
+    const double d = equivalent_diagonal(solid);
+    EXPECT_NEAR(equivalent_diagonal(turned), d, 1e-7 * d) << spec;
+    if (spec == "builtin:box")
+      EXPECT_GT(build_boundary_model(turned).diagonal, 1.1 * build_boundary_model(solid).diagonal);
+  }
+}
+
+// The stages' copy is exact and mapped back: a part in the working range near the origin is left
+// as it is; scaled far out of the range (2^±12) or moved far away, it is scaled by a power of two
+// to an equivalent diagonal within a factor √2 of kNormalisedDiagonal and moved near the origin,
+// and its volume and vertices map back onto the model's.
+TEST(Normalisation, NormalisedSolidIsAnExactCopyMappedBack) {
+  for (const std::string& spec : {std::string("builtin:block_hole"), std::string("builtin:flip_prism")}) {
+    const Solid solid = load_solid(spec);
+    EXPECT_TRUE(normalised(solid).normalisation.identity()) << spec;
+    for (const Transform& t : {Transform{4096, Eigen::Vector3d::UnitZ(), 0, Eigen::Vector3d::Zero(), false},
+                               Transform{1.0 / 4096, Eigen::Vector3d::UnitZ(), 0, Eigen::Vector3d::Zero(), false},
+                               Transform{1, Eigen::Vector3d::UnitZ(), 0, Eigen::Vector3d(3e5, -2e5, 1e5), false}}) {
+      const Solid model = transformed(solid, t);
+      const Solid n = normalised(model);
+      const BoundaryModel a = build_boundary_model(model), b = build_boundary_model(n);
+      const double s = n.normalisation.scale;
+      EXPECT_EQ(std::exp2(std::round(std::log2(s))), s) << spec;
+      if (t.scale != 1) {
+        EXPECT_GE(b.equivalent_diagonal, kNormalisedDiagonal / std::sqrt(2.0) - 1e-9) << spec;
+        EXPECT_LE(b.equivalent_diagonal, kNormalisedDiagonal * std::sqrt(2.0) + 1e-9) << spec;
+      } else {
+        EXPECT_EQ(s, 1) << spec;
+        EXPECT_LE(n.normalisation.to_model(Vec3::Zero()).norm(), 1e6) << spec;  // moved near the origin
+        EXPECT_LE((n.normalisation.centre - t.shift).norm(), 2 * b.equivalent_diagonal) << spec;
+      }
+      EXPECT_NEAR(n.normalisation.to_model(b.volume, 3), a.volume, 1e-9 * a.volume) << spec;
+      ASSERT_EQ(a.vertices.size(), b.vertices.size());
+      for (size_t v = 0; v < a.vertices.size(); ++v)
+        EXPECT_LE((n.normalisation.to_model(b.vertices[v].point) - a.vertices[v].point).norm(), 1e-12 * a.diagonal)
+            << spec << " vertex " << v;
+    }
+  }
 }
