@@ -36,51 +36,59 @@ void write_output(const std::string& outdir, const nlohmann::json& report, const
 nlohmann::json medial_command(const std::string& input, const std::string& outdir, const Options& options,
                               const Context& ctx) {
   const Run run = run_medial(input, options, ctx);
-  write_output(outdir, run.report, ctx,
-               [&](const std::filesystem::path& dir) { io::write_medial_files(dir, run.boundary, run.medial); });
-  return run.report;
+  const auto& to_model = run.solid.normalisation;
+  const nlohmann::json report = report_in_model_units(run.report, to_model);
+  write_output(outdir, report, ctx,
+               [&](const std::filesystem::path& dir) { io::write_medial_files(dir, run.boundary, run.medial, to_model); });
+  return report;
 }
 
 nlohmann::json fields_command(const std::string& input, const std::string& outdir, const Options& options,
                               const Context& ctx) {
   const Run run = run_fields(input, options, ctx);
-  write_output(outdir, run.report, ctx, [&](const std::filesystem::path& dir) {
-    io::write_medial_files(dir, run.boundary, run.medial);
-    io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities);
+  const auto& to_model = run.solid.normalisation;
+  const nlohmann::json report = report_in_model_units(run.report, to_model);
+  write_output(outdir, report, ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.boundary, run.medial, to_model);
+    io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities, to_model);
   });
-  return run.report;
+  return report;
 }
 
 nlohmann::json network_command(const std::string& input, const std::string& outdir, const Options& options,
                                const Context& ctx) {
   const Run run = run_network(input, options, ctx);
-    write_output(outdir, run.report, ctx, [&](const std::filesystem::path& dir) {
-    io::write_medial_files(dir, run.boundary, run.medial);
-    io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities);
-    io::write_network_files(dir, run.singularities, run.network, run.partition);
-    run.partition_faces.write_brep(dir / "partition_surfaces.brep");
+    const auto& to_model = run.solid.normalisation;
+  const nlohmann::json report = report_in_model_units(run.report, to_model);
+  write_output(outdir, report, ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.boundary, run.medial, to_model);
+    io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities, to_model);
+    io::write_network_files(dir, run.singularities, run.network, run.partition, to_model);
+    run.partition_faces.write_brep(dir / "partition_surfaces.brep", to_model);
   });
-  return run.report;
+  return report;
 }
 
 nlohmann::json run_command(const std::string& input, const std::string& outdir, const Options& options,
                            const Context& ctx) {
   const Run run = run_pipeline(input, options, ctx);
-    write_output(outdir, run.report, ctx, [&](const std::filesystem::path& dir) {
-    io::write_medial_files(dir, run.boundary, run.medial);
+    const auto& to_model = run.solid.normalisation;
+  const nlohmann::json report = report_in_model_units(run.report, to_model);
+  write_output(outdir, report, ctx, [&](const std::filesystem::path& dir) {
+    io::write_medial_files(dir, run.boundary, run.medial, to_model);
     if (run.medial_route) {
-      io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities);
-      io::write_network_files(dir, run.singularities, run.network, run.partition);
-      run.partition_faces.write_brep(dir / "partition_surfaces.brep");
+      io::write_fields_files(dir, run.medial, run.frames, run.crossfield, run.singularities, to_model);
+      io::write_network_files(dir, run.singularities, run.network, run.partition, to_model);
+      run.partition_faces.write_brep(dir / "partition_surfaces.brep", to_model);
     }
-    if (!run.blocks.blocks.empty()) io::write_block_files(dir, run.blocks);
+    if (!run.blocks.blocks.empty()) io::write_block_files(dir, run.blocks, to_model);
     if (run.mesh) {
-      io::write_vtu(dir / "mesh.vtu", io::hex_mesh_grid(run.mesh->mesh));
-      hexmesh::write_mesh_files(dir, run.mesh->mesh, run.groups, options.formats);
+      io::write_vtu(dir / "mesh.vtu", io::hex_mesh_grid(run.mesh->mesh), to_model);
+      hexmesh::write_mesh_files(dir, run.mesh->mesh, run.groups, options.formats, to_model);
     }
   });
   if (run.failure) throw *run.failure;
-  return run.report;
+  return report;
 }
 
 }  // namespace mhx::app

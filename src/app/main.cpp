@@ -60,7 +60,7 @@ void add_join_option(CLI::App* cmd, mhx::network::NetworkParams& params) {
 
 /// `run`'s own options: mesh size and limit, formats, mesher, fallbacks.
 void add_mesh_options(CLI::App* cmd, mhx::app::Options& opts, std::vector<std::string>& formats, bool& medial_only) {
-  cmd->add_option("--size", opts.mesh.size, "target hex size, model units (default: the diagonal / 25)");
+  cmd->add_option("--size", opts.mesh.size, "target hex size, model units (default: the equivalent diagonal / 25)");
   cmd->add_option("--max-hexes", opts.mesh.max_hexes, "stop before meshing when the mesh would have more hexes")
       ->capture_default_str();
   std::string names;
@@ -87,7 +87,7 @@ void check_options(const CLI::App& cmd, mhx::app::Options& opts, const std::vect
   const double join = opts.network.join_distance;
   if (!(join >= 0 && join <= 2)) throw InputError("--join must be between 0 and 2 (times the radius)");
   if (given("--size") && !(opts.mesh.size > 0 && std::isfinite(opts.mesh.size)))
-    throw InputError("--size must be > 0 (model units; without it, the diagonal / 25)");
+    throw InputError("--size must be > 0 (model units; without it, the equivalent diagonal / 25)");
   if (given("--max-hexes") && opts.mesh.max_hexes < 1) throw InputError("--max-hexes must be 1 or more");
   if (!given("--format")) return;
   opts.formats.clear();

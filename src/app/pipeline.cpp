@@ -31,13 +31,17 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-Run medial_stages(const std::string& input, const Options& options, const Context& ctx) {
+/// Stages 1–2 on `input`, or on `given` (already loaded) when there is one.
+Run medial_stages(const std::string& input, const geometry::Solid* given, const Options& options,
+                  const Context& ctx) {
   Run run;
   nlohmann::json& r = run.report;
   r["input"] = input;
   Stopwatch t_load;
   ctx.report("load", 0);
-  run.solid = geometry::load_solid(input, ctx);
+  // Every stage works on the solid at a canonical size and place (an exact copy): no tolerance
+  // of its own or of a library then depends on the model's units or placement.
+  run.solid = geometry::normalised(given ? *given : geometry::load_solid(input, ctx));
   r["time"]["load_s"] = t_load.seconds();
 
   Stopwatch t_boundary;
@@ -50,8 +54,14 @@ Run medial_stages(const std::string& input, const Options& options, const Contex
                    {"vertices", b.vertices.size()},
                    {"concave_edges", b.concave_edge_count()},
                    {"diagonal", b.diagonal},
+                   {"equivalent_diagonal", b.equivalent_diagonal},
                    {"volume", b.volume},
                    {"area", b.area}};
+  const auto& n = run.solid.normalisation;
+  r["boundary"]["normalisation"] = {{"offset", {n.centre.x(), n.centre.y(), n.centre.z()}}, {"scale", n.scale}};
+  const auto& k = run.solid.recognised;
+  r["boundary"]["recognised_faces"] = {{"planes", k.planes},   {"cylinders", k.cylinders}, {"cones", k.cones},
+                                       {"spheres", k.spheres}, {"tori", k.tori},           {"total", k.total()}};
 
   geometry::ExactGeometry exact(run.solid, run.boundary);
   Stopwatch t_medial;
@@ -242,8 +252,30 @@ void network_stages(Run& run, const Options& options, const Context& ctx) {
 
 }  // namespace
 
+nlohmann::json report_in_model_units(nlohmann::json report, const geometry::Normalisation& to_model) {
+  // Every report value in model units (docs/report.md): its dimension (1 length, 2 area, 3
+  // volume; 0 a position). The normalisation itself is written in model units already.
+  static const std::pair<const char*, int> kDimensioned[] = {
+      {"/boundary/diagonal", 1},           {"/boundary/equivalent_diagonal", 1}, {"/boundary/area", 2},
+      {"/boundary/volume", 3},             {"/medial/spacing", 1},               {"/medial/worst_point/position", 0},
+      {"/medial/worst_point/radius", 1},   {"/partition/open_border/worst_at", 0}, {"/blocks/fuzzy", 1},
+      {"/hex/size", 1}};
+  for (const auto& [where, dimension] : kDimensioned) {
+    const nlohmann::json::json_pointer pointer(where);
+    if (!report.contains(pointer)) continue;
+    nlohmann::json& value = report[pointer];
+    if (dimension == 0) {
+      const geometry::Vec3 p = to_model.to_model(geometry::Vec3(value[0], value[1], value[2]));
+      value = {p.x(), p.y(), p.z()};
+    } else {
+      value = to_model.to_model(value.get<double>(), dimension);
+    }
+  }
+  return report;
+}
+
 Run run_medial(const std::string& input, const Options& options, const Context& ctx) {
-  return in_stage("medial", [&] { return medial_stages(input, options, ctx); });
+  return in_stage("medial", [&] { return medial_stages(input, nullptr, options, ctx); });
 }
 
 void add_fields(Run& run, const Options& options, const Context& ctx) {
@@ -263,6 +295,18 @@ Run run_fields(const std::string& input, const Options& options, const Context& 
 Run run_network(const std::string& input, const Options& options, const Context& ctx) {
   Run run = run_fields(input, options, ctx);
   add_network(run, options, ctx);
+  return run;
+}
+
+Run run_pipeline(const geometry::Solid& solid, const Options& options, const Context& ctx) {
+  Options keep = options;
+  keep.keep_degenerate = true;
+  Run run = in_stage("medial", [&] { return medial_stages(solid.name, &solid, keep, ctx); });
+  if (run.medial.degeneracies.empty()) {
+    add_fields(run, options, ctx);
+    add_network(run, options, ctx);
+  }
+  add_blocks(run, options, ctx);
   return run;
 }
 

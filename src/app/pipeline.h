@@ -1,6 +1,8 @@
 // The pipeline as a library: each stage function adds its stage's result to a Run and its
 // statistics to the Run's report; each command runs the stages up to its own and writes their
-// outputs into a folder, whole or not at all.
+// outputs into a folder, whole or not at all. The stages work on the solid normalised
+// (geometry::normalised): a Run's data and report are in its units, the written files in the
+// model's.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -50,6 +52,13 @@ Run run_fields(const std::string& input, const Options& options, const Context& 
 Run run_network(const std::string& input, const Options& options, const Context& ctx);
 /// \brief Stages 1–7 on `input`; a medial object degenerate at cylinders skips stages 3–6.
 Run run_pipeline(const std::string& input, const Options& options, const Context& ctx);
+/// \brief Stages 1–7 on a solid already loaded (a copy transformed in memory, whose digits no
+/// file has rounded: tests of invariance).
+Run run_pipeline(const geometry::Solid& solid, const Options& options, const Context& ctx);
+
+/// \brief `report` (a Run's, whose lengths are those of the normalised solid) with its lengths,
+/// areas, volumes and positions mapped to model units by `to_model`; the commands write this.
+nlohmann::json report_in_model_units(nlohmann::json report, const geometry::Normalisation& to_model);
 
 /// \brief `medialhex medial`: stages 1–2, then their VTK files and report.json in `outdir`.
 nlohmann::json medial_command(const std::string& input, const std::string& outdir, const Options& options,

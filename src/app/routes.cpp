@@ -65,11 +65,13 @@ RouteResult split_and_mesh(const Run& medial, const geometry::FaceSet& cuts, con
 /// The partition surfaces can close regions only when none ends inside the solid and no two
 /// cross without sharing a line; otherwise the split cannot give blocks (and can take minutes
 /// on curved parts). The reason it cannot, or empty.
-std::string why_partition_cannot_close(const partition::Partition& p, double diagonal) {
+std::string why_partition_cannot_close(const partition::Partition& p, double diagonal,
+                                       const geometry::Normalisation& to_model) {
   if (const auto& ob = p.open; ob.length > 0) {
+    const geometry::Vec3 at = to_model.to_model(ob.worst_at);
     std::ostringstream msg;
-    msg << "partition surface " << ob.worst_surface << " ends inside the solid (at " << ob.worst_at.x()
-        << ", " << ob.worst_at.y() << ", " << ob.worst_at.z() << ", " << ob.worst / diagonal
+    msg << "partition surface " << ob.worst_surface << " ends inside the solid (at " << at.x() << ", " << at.y()
+        << ", " << at.z() << ", " << ob.worst / diagonal
         << " of the diagonal from the boundary and every other partition surface; " << ob.length / diagonal
         << " diagonals of partition border end so), so the partition surfaces cannot close the regions; not split";
     return msg.str();
@@ -85,7 +87,7 @@ std::string why_partition_cannot_close(const partition::Partition& p, double dia
 RouteResult medial_split(const RouteInput& in, const Options& options, const Context& ctx) {
   if (options.skip_open_partitions && in.partition) {
     const auto t = std::chrono::steady_clock::now();
-    if (std::string why = why_partition_cannot_close(*in.partition, in.run.boundary.diagonal); !why.empty()) {
+    if (std::string why = why_partition_cannot_close(*in.partition, in.run.boundary.diagonal, in.run.solid.normalisation); !why.empty()) {
       RouteResult out = failed(StageError("decompose", why), {});
       out.split_s = seconds_since(t);
       return out;

@@ -185,11 +185,17 @@ nlohmann::json routes_report(const std::vector<RouteAttempt>& routes) {
 
 }  // namespace
 
-void add_blocks(Run& run, const Options& options, const Context& ctx) {
+void add_blocks(Run& run, const Options& model_options, const Context& ctx) {
+  // The options give the size in model units; the routes mesh the normalised solid. The default
+  // follows the equivalent diagonal, which does not change when the solid turns.
+  Options options = model_options;
+  options.mesh.size = options.mesh.size > 0 ? options.mesh.size * run.solid.normalisation.scale
+                                            : run.boundary.equivalent_diagonal / 25;
+  options.mesh.unit = run.solid.normalisation.to_model(1.0, 1);
   // Before any route: hexes of size h fill the solid's volume about once (the structured
   // mesher checks again from its interval counts).
-  const double h = options.mesh.size > 0 ? options.mesh.size : run.boundary.diagonal / 25;
-  hexmesh::check_mesh_size(run.boundary.volume / (h * h * h), h, options.mesh.max_hexes);
+  const double h = options.mesh.size;
+  hexmesh::check_mesh_size(run.boundary.volume / (h * h * h), h, options.mesh.max_hexes, options.mesh.unit);
   geometry::FaceSet cuts = run.partition_faces;
   run.medial_route = run.medial.degeneracies.empty();
   if (!run.medial_route) {

@@ -69,7 +69,7 @@ BlockShapes::BlockShapes() : impl_(std::make_shared<BlockShapesImpl>()) {}
 BlockShapes::BlockShapes(std::shared_ptr<const BlockShapesImpl> impl) : impl_(std::move(impl)) {}
 std::size_t BlockShapes::size() const { return impl_->solids.size(); }
 
-void BlockShapes::write_step(const std::filesystem::path& path) const {
+void BlockShapes::write_step(const std::filesystem::path& path, const geometry::Normalisation& to_model) const {
   BRep_Builder builder;
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
@@ -77,7 +77,7 @@ void BlockShapes::write_step(const std::filesystem::path& path) const {
   // The writer prints its own statistics; medialhex reports instead.
   Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
   STEPControl_Writer writer;
-  if (writer.Transfer(compound, STEPControl_AsIs) != IFSelect_RetDone ||
+  if (writer.Transfer(geometry::in_model_units(compound, to_model), STEPControl_AsIs) != IFSelect_RetDone ||
       writer.Write(path.string().c_str()) != IFSelect_RetDone)
     throw std::runtime_error("cannot write " + path.string());
 }

@@ -58,8 +58,9 @@ class BlockShapes {
   explicit BlockShapes(std::shared_ptr<const BlockShapesImpl> impl);
   const BlockShapesImpl& impl() const { return *impl_; }
   std::size_t size() const;
-  /// Writes one solid per block (in block order) as STEP. Throws std::runtime_error on failure.
-  void write_step(const std::filesystem::path& path) const;
+  /// Writes one solid per block (in block order) as STEP, mapped to model units by `to_model`.
+  /// Throws std::runtime_error on failure.
+  void write_step(const std::filesystem::path& path, const geometry::Normalisation& to_model = {}) const;
 
  private:
   std::shared_ptr<const BlockShapesImpl> impl_;

@@ -330,8 +330,8 @@ std::vector<double> mean_value_coordinates(const std::vector<Vec3>& ring, const 
 
 class StructuredMesher {
  public:
-  StructuredMesher(const decompose::Decomposition& d, double h, double max_turn, double max_hexes)
-      : d_(d), h_(h), max_turn_(max_turn), max_hexes_(max_hexes) {}
+  StructuredMesher(const decompose::Decomposition& d, double h, double max_turn, double max_hexes, double unit)
+      : d_(d), h_(h), max_turn_(max_turn), max_hexes_(max_hexes), unit_(unit) {}
 
   BlockMesh run(const Context& ctx) {
     const auto& solids = d_.shapes.impl().solids;
@@ -396,7 +396,7 @@ class StructuredMesher {
           if (classes_.find(static_cast<int>(o)) == cls) ++intervals_[o];
       }
     }
-    check_mesh_size(hex_estimate(), h_, max_hexes_);
+    check_mesh_size(hex_estimate(), h_, max_hexes_, unit_);
     out_.curve_classes = static_cast<int>(class_length.size());
     out_.curves = static_cast<int>(chains_.size());
     out_.size = h_;
@@ -760,6 +760,7 @@ class StructuredMesher {
   UnionFind classes_;
   double max_turn_ = 0;
   double max_hexes_ = 0;
+  double unit_ = 1;
   std::vector<int> intervals_;
   std::map<int, ChainNodes> chain_nodes_;
   std::map<std::array<int, 4>, SideNodes> sides_;
@@ -771,7 +772,7 @@ class StructuredMesher {
 }  // namespace
 
 BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn, const Context& ctx,
-                                 double max_hexes) {
+                                 double max_hexes, double unit) {
   for (const auto& b : blocks.blocks)
     if (b.kind == decompose::BlockKind::Other)
       throw StageError("hexmesh", "region " + std::to_string(b.id.value) + " is " + decompose::to_string(b.kind) +
@@ -779,7 +780,7 @@ BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double 
                                       ": only mappable and swept blocks are meshed");
   ctx.report("hexmesh", 0);
   try {
-    return StructuredMesher(blocks, h, max_turn, max_hexes).run(ctx);
+    return StructuredMesher(blocks, h, max_turn, max_hexes, unit).run(ctx);
   } catch (const Standard_Failure& e) {
     const char* what = e.GetMessageString();
     throw StageError("hexmesh", std::string("OpenCASCADE failed: ") + (what && *what ? what : e.DynamicType()->Name()));

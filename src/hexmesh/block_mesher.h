@@ -14,6 +14,7 @@ namespace mhx::hexmesh {
 /// `Other`). Throws StageError("hexmesh", …) naming the block that cannot be meshed, and
 /// InputError when the intervals would give more than `max_hexes` hexes (check_mesh_size).
 BlockMesh mesh_blocks_structured(const decompose::Decomposition& blocks, double h, double max_turn,
-                                 const Context& ctx = {}, double max_hexes = HexMeshParams{}.max_hexes);
+                                 const Context& ctx = {}, double max_hexes = HexMeshParams{}.max_hexes,
+                                 double unit = 1);
 
 }  // namespace mhx::hexmesh

@@ -44,13 +44,14 @@ std::vector<std::size_t> node_tags(const std::vector<std::array<int, N>>& elemen
 
 /// The hexes as one discrete volume per block (entity and physical group k+1), the nodes on the
 /// first. Returns the volumes' tags.
-std::vector<int> add_volumes(const HexMesh& mesh, std::size_t& next_element) {
+std::vector<int> add_volumes(const HexMesh& mesh, const geometry::Normalisation& to_model, std::size_t& next_element) {
   std::vector<std::size_t> tags(mesh.nodes.size());
   std::vector<double> coords;
   coords.reserve(3 * mesh.nodes.size());
   for (size_t i = 0; i < mesh.nodes.size(); ++i) {
     tags[i] = i + 1;
-    coords.insert(coords.end(), {mesh.nodes[i].x(), mesh.nodes[i].y(), mesh.nodes[i].z()});
+    const Vec3 p = to_model.to_model(mesh.nodes[i]);
+    coords.insert(coords.end(), {p.x(), p.y(), p.z()});
   }
   std::map<int, std::vector<std::array<int, 8>>> by_block;
   for (size_t e = 0; e < mesh.hexes.size(); ++e) by_block[mesh.block[e].value].push_back(mesh.hexes[e]);
@@ -110,13 +111,13 @@ std::optional<MeshFormat> format_from_string(const std::string& name) {
 std::string file_name(MeshFormat f) { return format_names().at(f).second; }
 
 void write_mesh_files(const std::filesystem::path& dir, const HexMesh& mesh, const MeshGroups& groups,
-                      const std::vector<MeshFormat>& formats) {
+                      const std::vector<MeshFormat>& formats, const geometry::Normalisation& to_model) {
   if (formats.empty()) return;
   GmshSession session;
   std::string writing;
   try {
     std::size_t next_element = 1;
-    const std::vector<int> volumes = add_volumes(mesh, next_element);
+    const std::vector<int> volumes = add_volumes(mesh, to_model, next_element);
     add_boundary_groups(groups, next_element);
     const int solid = gmsh::model::addPhysicalGroup(3, volumes, groups.blocks + 1);
     gmsh::model::setPhysicalName(3, solid, "solid");

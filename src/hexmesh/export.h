@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/normalisation.h"
 #include "hexmesh/groups.h"
 #include "hexmesh/hex_mesh.h"
 
@@ -38,7 +39,8 @@ std::string gmsh_version();
 /// with their quads and lines. MSH 2.2 repeats an element once per group it is in, so there
 /// the `solid` group is left out: it is the union of the blocks. Throws StageError("output",
 /// ...) when Gmsh fails.
+/// Node coordinates are mapped to model units by `to_model`.
 void write_mesh_files(const std::filesystem::path& dir, const HexMesh& mesh, const MeshGroups& groups,
-                      const std::vector<MeshFormat>& formats);
+                      const std::vector<MeshFormat>& formats, const geometry::Normalisation& to_model = {});
 
 }  // namespace mhx::hexmesh

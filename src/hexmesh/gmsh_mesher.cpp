@@ -165,14 +165,14 @@ BlockMesh mesh_in_session(const decompose::Decomposition& blocks, double h, cons
 
 }  // namespace
 
-void check_mesh_size(double estimate, double h, double max_hexes) {
+void check_mesh_size(double estimate, double h, double max_hexes, double unit) {
   if (estimate <= max_hexes) return;
   // Hexes go as h^-3; a tenth more than the exact ratio keeps rounding of intervals inside.
   const double fit = h * std::cbrt(estimate / max_hexes) * 1.1;
   char text[200];
   std::snprintf(text, sizeof text,
                 "the mesh would have about %.3g hexes at size %.3g, over --max-hexes %.3g; --size %.2g or more fits",
-                estimate, h, max_hexes, fit);
+                estimate, h * unit, max_hexes, fit * unit);
   throw InputError(text);
 }
 
@@ -180,7 +180,8 @@ BlockMesh mesh_blocks(const decompose::Decomposition& blocks, double diagonal, c
                       const Context& ctx) {
   if (params.mesher == Mesher::Structured) {
     return mesh_blocks_structured(blocks, params.size > 0 ? params.size : diagonal / 25,
-                                  params.max_turn_deg * std::numbers::pi / 180, ctx, params.max_hexes);
+                                  params.max_turn_deg * std::numbers::pi / 180, ctx, params.max_hexes,
+                                  params.unit);
   }
   for (const auto& b : blocks.blocks)
     if (b.kind != decompose::BlockKind::Mappable)

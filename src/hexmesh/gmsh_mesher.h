@@ -19,7 +19,8 @@ enum class Mesher : std::uint8_t {
 
 struct HexMeshParams {
   Mesher mesher = Mesher::Structured;
-  /// Target element size, model units; 0 = the diagonal / 25.
+  /// Target element size in the units of the solid meshed; 0 = the diagonal / 25. (The
+  /// pipeline's Options give it in model units; stage 7 scales it to the normalised solid.)
   double size = 0;
   /// Element edges along a curved boundary turn by at most this, degrees: a hex's faces are
   /// chords of the curve, cutting off θ²/6 of a cylinder's volume (θ in radians), so 7.5°
@@ -27,11 +28,14 @@ struct HexMeshParams {
   double max_turn_deg = 7.5;
   /// Meshing stops (InputError) before it starts when the mesh would have more hexes.
   double max_hexes = 5e6;
+  /// The model length of one unit of the solid meshed, for the sizes that messages name.
+  double unit = 1;
 };
 
 /// \brief Throws InputError when a mesh of about `estimate` hexes at size `h` has more than
-/// `max_hexes`, naming the estimate and the size at which it would fit.
-void check_mesh_size(double estimate, double h, double max_hexes);
+/// `max_hexes`, naming the estimate and the size at which it would fit, in model units (a
+/// length of the solid meshed is `unit` of them).
+void check_mesh_size(double estimate, double h, double max_hexes, double unit = 1);
 
 /// \brief The meshed blocks.
 struct BlockMesh {

@@ -86,11 +86,12 @@ Grid singular_points_grid(const network::Singularities& sing) {
 }
 
 void write_fields_files(const std::filesystem::path& dir, const medial::MedialObject& mo, const frames::FrameSet& fs,
-                        const crossfield::CrossField& cf, const network::Singularities& sing) {
-  write_vtu(dir / "frames.vtu", frames_grid(mo, fs));
-  write_vtu(dir / "crosses.vtu", crosses_grid(mo, cf));
-  write_vtu(dir / "singularity_lines.vtu", singularity_lines_grid(sing));
-  write_vtu(dir / "singular_points.vtu", singular_points_grid(sing));
+                        const crossfield::CrossField& cf, const network::Singularities& sing,
+                        const geometry::Normalisation& to_model) {
+  write_vtu(dir / "frames.vtu", frames_grid(mo, fs), to_model);
+  write_vtu(dir / "crosses.vtu", crosses_grid(mo, cf), to_model);
+  write_vtu(dir / "singularity_lines.vtu", singularity_lines_grid(sing), to_model);
+  write_vtu(dir / "singular_points.vtu", singular_points_grid(sing), to_model);
 }
 
 }  // namespace mhx::io

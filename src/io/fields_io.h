@@ -26,6 +26,7 @@ Grid singular_points_grid(const network::Singularities& sing);
 
 /// Writes frames.vtu, crosses.vtu, singularity_lines.vtu and singular_points.vtu into `dir`.
 void write_fields_files(const std::filesystem::path& dir, const medial::MedialObject& mo, const frames::FrameSet& fs,
-                        const crossfield::CrossField& cf, const network::Singularities& sing);
+                        const crossfield::CrossField& cf, const network::Singularities& sing,
+                        const geometry::Normalisation& to_model);
 
 }  // namespace mhx::io

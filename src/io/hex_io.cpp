@@ -35,9 +35,10 @@ Grid hex_mesh_grid(const hexmesh::HexMesh& mesh) {
   return g;
 }
 
-void write_block_files(const std::filesystem::path& dir, const decompose::Decomposition& blocks) {
-  write_vtu(dir / "blocks.vtu", blocks_grid(blocks));
-  blocks.shapes.write_step(dir / "blocks.step");
+void write_block_files(const std::filesystem::path& dir, const decompose::Decomposition& blocks,
+                       const geometry::Normalisation& to_model) {
+  write_vtu(dir / "blocks.vtu", blocks_grid(blocks), to_model);
+  blocks.shapes.write_step(dir / "blocks.step", to_model);
 }
 
 }  // namespace mhx::io

@@ -13,6 +13,7 @@ Grid blocks_grid(const decompose::Decomposition& blocks);
 Grid hex_mesh_grid(const hexmesh::HexMesh& mesh);
 
 /// \brief blocks.vtu and blocks.step into `dir`.
-void write_block_files(const std::filesystem::path& dir, const decompose::Decomposition& blocks);
+void write_block_files(const std::filesystem::path& dir, const decompose::Decomposition& blocks,
+                       const geometry::Normalisation& to_model);
 
 }  // namespace mhx::io

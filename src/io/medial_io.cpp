@@ -4,6 +4,7 @@ namespace mhx::io {
 
 namespace {
 DataArray scalar(const std::string& name, bool integer = false) { return DataArray{name, 1, {}, integer}; }
+DataArray length(const std::string& name) { return DataArray{name, 1, {}, false, true}; }
 }  // namespace
 
 Grid boundary_grid(const geometry::BoundaryModel& model) {
@@ -23,7 +24,7 @@ Grid boundary_grid(const geometry::BoundaryModel& model) {
 
 Grid medial_surfaces_grid(const medial::MedialObject& mo) {
   Grid g;
-  auto radius = scalar("radius"), sid = scalar("surface_id", true);
+  auto radius = length("radius"), sid = scalar("surface_id", true);
   auto ga = scalar("generator_a", true), gb = scalar("generator_b", true);
   for (size_t s = 0; s < mo.surfaces.size(); ++s) {
     const auto& surf = mo.surfaces[s];
@@ -46,7 +47,7 @@ Grid medial_surfaces_grid(const medial::MedialObject& mo) {
 
 Grid medial_edges_grid(const medial::MedialObject& mo) {
   Grid g;
-  auto radius = scalar("radius"), eid = scalar("edge_id", true), touching = scalar("touching", true);
+  auto radius = length("radius"), eid = scalar("edge_id", true), touching = scalar("touching", true);
   for (size_t e = 0; e < mo.edges.size(); ++e) {
     std::vector<std::int64_t> nodes;
     for (int p : mo.edges[e].polyline) {
@@ -65,7 +66,7 @@ Grid medial_edges_grid(const medial::MedialObject& mo) {
 
 Grid medial_vertices_grid(const medial::MedialObject& mo) {
   Grid g;
-  auto radius = scalar("radius"), vid = scalar("vertex_id", true), touching = scalar("touching", true);
+  auto radius = length("radius"), vid = scalar("vertex_id", true), touching = scalar("touching", true);
   for (size_t v = 0; v < mo.vertices.size(); ++v) {
     const auto& p = mo.points[mo.vertices[v].point];
     g.add_cell(VtkCell::Vertex, {static_cast<std::int64_t>(g.points.size())});
@@ -81,7 +82,7 @@ Grid medial_vertices_grid(const medial::MedialObject& mo) {
 
 Grid touching_vectors_grid(const medial::MedialObject& mo) {
   Grid g;
-  auto kind = scalar("entity_kind", true), id = scalar("entity_id", true), len = scalar("length");
+  auto kind = scalar("entity_kind", true), id = scalar("entity_id", true), len = length("length");
   for (const auto& p : mo.points)
     for (const auto& t : p.touches) {
       const auto base = static_cast<std::int64_t>(g.points.size());
@@ -97,12 +98,12 @@ Grid touching_vectors_grid(const medial::MedialObject& mo) {
 }
 
 void write_medial_files(const std::filesystem::path& dir, const geometry::BoundaryModel& model,
-                        const medial::MedialObject& mo) {
-  write_vtu(dir / "boundary.vtu", boundary_grid(model));
-  write_vtu(dir / "medial_surfaces.vtu", medial_surfaces_grid(mo));
-  write_vtu(dir / "medial_edges.vtu", medial_edges_grid(mo));
-  write_vtu(dir / "medial_vertices.vtu", medial_vertices_grid(mo));
-  write_vtu(dir / "touching_vectors.vtu", touching_vectors_grid(mo));
+                        const medial::MedialObject& mo, const geometry::Normalisation& to_model) {
+  write_vtu(dir / "boundary.vtu", boundary_grid(model), to_model);
+  write_vtu(dir / "medial_surfaces.vtu", medial_surfaces_grid(mo), to_model);
+  write_vtu(dir / "medial_edges.vtu", medial_edges_grid(mo), to_model);
+  write_vtu(dir / "medial_vertices.vtu", medial_vertices_grid(mo), to_model);
+  write_vtu(dir / "touching_vectors.vtu", touching_vectors_grid(mo), to_model);
 }
 
 }  // namespace mhx::io

@@ -23,7 +23,8 @@ Grid touching_vectors_grid(const medial::MedialObject& mo);
 
 /// Writes boundary.vtu, medial_surfaces.vtu, medial_edges.vtu, medial_vertices.vtu and
 /// touching_vectors.vtu into `dir`.
+/// Points and lengths in model units by `to_model` (as every write_*_files).
 void write_medial_files(const std::filesystem::path& dir, const geometry::BoundaryModel& model,
-                        const medial::MedialObject& mo);
+                        const medial::MedialObject& mo, const geometry::Normalisation& to_model);
 
 }  // namespace mhx::io

@@ -81,11 +81,12 @@ Grid open_border_grid(const partition::Partition& part) {
 }
 
 void write_network_files(const std::filesystem::path& dir, const network::Singularities& sing,
-                         const network::LineNetwork& net, const partition::Partition& part) {
-  write_vtu(dir / "network.vtu", network_grid(sing, net));
-  write_vtu(dir / "boundary_lines.vtu", boundary_lines_grid(part));
-  write_vtu(dir / "partition_surfaces.vtu", partition_surfaces_grid(part));
-  write_vtu(dir / "open_border.vtu", open_border_grid(part));
+                         const network::LineNetwork& net, const partition::Partition& part,
+                         const geometry::Normalisation& to_model) {
+  write_vtu(dir / "network.vtu", network_grid(sing, net), to_model);
+  write_vtu(dir / "boundary_lines.vtu", boundary_lines_grid(part), to_model);
+  write_vtu(dir / "partition_surfaces.vtu", partition_surfaces_grid(part), to_model);
+  write_vtu(dir / "open_border.vtu", open_border_grid(part), to_model);
 }
 
 }  // namespace mhx::io

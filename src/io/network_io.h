@@ -26,6 +26,7 @@ Grid open_border_grid(const partition::Partition& part);
 
 /// Writes network.vtu, boundary_lines.vtu, partition_surfaces.vtu and open_border.vtu into `dir`.
 void write_network_files(const std::filesystem::path& dir, const network::Singularities& sing,
-                         const network::LineNetwork& net, const partition::Partition& part);
+                         const network::LineNetwork& net, const partition::Partition& part,
+                         const geometry::Normalisation& to_model);
 
 }  // namespace mhx::io

@@ -9,7 +9,7 @@ namespace mhx::io {
 
 namespace {
 
-void write_array(std::ostream& os, const DataArray& a, size_t count, const char* where) {
+void write_array(std::ostream& os, const DataArray& a, size_t count, const char* where, double unit) {
   if (a.values.size() != count * static_cast<size_t>(a.components))
     throw std::runtime_error(std::string("vtu: ") + where + " array '" + a.name + "' has " +
                              std::to_string(a.values.size()) + " values, expected " +
@@ -18,7 +18,7 @@ void write_array(std::ostream& os, const DataArray& a, size_t count, const char*
      << "\" NumberOfComponents=\"" << a.components << "\" format=\"ascii\">\n";
   for (size_t i = 0; i < a.values.size(); ++i) {
     if (a.integer) os << static_cast<long long>(a.values[i]);
-    else os << a.values[i];
+    else os << (a.length ? a.values[i] * unit : a.values[i]);
     os << ((i + 1) % 9 == 0 ? '\n' : ' ');
   }
   os << "\n        </DataArray>\n";
@@ -26,7 +26,8 @@ void write_array(std::ostream& os, const DataArray& a, size_t count, const char*
 
 }  // namespace
 
-void write_vtu(const std::filesystem::path& path, const Grid& g) {
+void write_vtu(const std::filesystem::path& path, const Grid& g, const geometry::Normalisation& to_model) {
+  const double unit = to_model.to_model(1.0, 1);
   if (g.cells.size() != g.types.size()) throw std::runtime_error("vtu: cells and types differ in size");
   std::ofstream os(path);
   if (!os) throw std::runtime_error("cannot write " + path.string());
@@ -36,12 +37,15 @@ void write_vtu(const std::filesystem::path& path, const Grid& g) {
      << "  <UnstructuredGrid>\n"
      << "    <Piece NumberOfPoints=\"" << g.points.size() << "\" NumberOfCells=\"" << g.cells.size() << "\">\n";
   os << "      <PointData>\n";
-  for (const auto& a : g.point_data) write_array(os, a, g.points.size(), "point");
+  for (const auto& a : g.point_data) write_array(os, a, g.points.size(), "point", unit);
   os << "      </PointData>\n      <CellData>\n";
-  for (const auto& a : g.cell_data) write_array(os, a, g.cells.size(), "cell");
+  for (const auto& a : g.cell_data) write_array(os, a, g.cells.size(), "cell", unit);
   os << "      </CellData>\n      <Points>\n"
      << "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& p : g.points) os << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for (const auto& stored : g.points) {
+    const Eigen::Vector3d p = to_model.to_model(stored);
+    os << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  }
   os << "        </DataArray>\n      </Points>\n      <Cells>\n"
      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const auto& c : g.cells) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/normalisation.h"
+
 namespace mhx::io {
 
 /// VTK cell type codes used here.
@@ -17,6 +19,7 @@ struct DataArray {
   int components = 1;
   std::vector<double> values;
   bool integer = false;  ///< written as Int32 when true
+  bool length = false;   ///< the values are lengths (mapped to model units when written)
 };
 
 /// \brief An unstructured grid: points, cells (node lists with a type), point and cell data.
@@ -33,8 +36,8 @@ struct Grid {
   }
 };
 
-/// \brief Writes `grid` to `path` as VTK XML. Throws std::runtime_error on I/O failure or
-/// inconsistent array sizes.
-void write_vtu(const std::filesystem::path& path, const Grid& grid);
+/// \brief Writes `grid` to `path` as VTK XML, its points and length arrays mapped to model units
+/// by `to_model`. Throws std::runtime_error on I/O failure or inconsistent array sizes.
+void write_vtu(const std::filesystem::path& path, const Grid& grid, const geometry::Normalisation& to_model = {});
 
 }  // namespace mhx::io

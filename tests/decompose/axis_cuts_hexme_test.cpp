@@ -29,7 +29,7 @@ namespace {
 // cylinder of radius r comes out short by about that over r (1.2 % on s11o's boss).
 void expect_block_volumes(const app::Run& run, std::vector<double> expected, double rel) {
   std::vector<double> got;
-  for (const auto& b : run.blocks.blocks) got.push_back(b.volume);
+  for (const auto& b : run.blocks.blocks) got.push_back(test::in_model(run, b.volume, 3));
   std::sort(got.begin(), got.end());
   std::sort(expected.begin(), expected.end());
   ASSERT_EQ(got.size(), expected.size());

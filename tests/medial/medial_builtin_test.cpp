@@ -34,15 +34,16 @@ double min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
 }  // namespace
 
 TEST(MedialTopology, BoxHas13Surfaces12Edges4Vertices) {
-  const auto& mo = medial_run("builtin:box:lx=6,ly=4,lz=2").medial;
+  const auto& run = medial_run("builtin:box:lx=6,ly=4,lz=2");
+  const auto& mo = run.medial;
   EXPECT_EQ(mo.surfaces.size(), 13u);
   EXPECT_EQ(mo.edges.size(), 12u);
   ASSERT_EQ(mo.vertices.size(), 4u);
   for (const auto& v : mo.vertices) {
     EXPECT_EQ(faces_of(mo, v.generators).size(), 4u);
-    EXPECT_NEAR(mo.points[v.point].radius, 1.0, 1e-9);
+    EXPECT_NEAR(test::in_model(run, mo.points[v.point].radius), 1.0, 1e-9);
     // At (±2, ±1, 0): touching top, bottom and the two nearest sides.
-    const auto& p = mo.points[v.point].position;
+    const Vec3 p = test::in_model(run, mo.points[v.point].position);
     EXPECT_NEAR(std::abs(p.x()), 2.0, 1e-9);
     EXPECT_NEAR(std::abs(p.y()), 1.0, 1e-9);
     EXPECT_NEAR(p.z(), 0.0, 1e-9);
@@ -60,7 +61,7 @@ TEST(MedialTopology, LongTriangularPrismHasAnAxialEdgeTouchingThreeSides) {
   for (const auto& e : mo.edges) {
     bool on_axis = true;
     for (int p : e.polyline) {
-      const auto& x = mo.points[p].position;
+      const Vec3 x = test::in_model(run, mo.points[p].position);
       on_axis = on_axis && std::hypot(x.x(), x.y()) < 1e-6;
     }
     if (!on_axis) continue;
@@ -69,8 +70,8 @@ TEST(MedialTopology, LongTriangularPrismHasAnAxialEdgeTouchingThreeSides) {
     EXPECT_EQ(faces.size(), 3u);
     for (int f : faces) EXPECT_LT(std::abs(run.boundary.faces[f].plane_normal.z()), 1e-9) << "a side face";
     // Inradius of a triangle with circumradius 1 is 1/2.
-    for (int p : e.polyline) EXPECT_NEAR(mo.points[p].radius, 0.5, 1e-9);
-    EXPECT_GT(e.length, 6 - 2 * 0.5 - 1e-6);
+    for (int p : e.polyline) EXPECT_NEAR(test::in_model(run, mo.points[p].radius), 0.5, 1e-9);
+    EXPECT_GT(test::in_model(run, e.length), 6 - 2 * 0.5 - 1e-6);
   }
   EXPECT_EQ(axial, 1);
 }
@@ -84,9 +85,9 @@ TEST(MedialTopology, ThinPlateHasOneMidSurfaceBetweenItsLargeFaces) {
     const auto& fb = run.boundary.faces[mo.generators[s.generators[1].index()].members[0]];
     if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
       ++mid;
-      for (int p : s.points) EXPECT_NEAR(mo.points[p].position.z(), 0.0, 1e-9);
+      for (int p : s.points) EXPECT_NEAR(test::in_model(run, mo.points[p].position).z(), 0.0, 1e-9);
       // The mid-surface spans the plate but for a band of width = half thickness at the rim.
-      EXPECT_NEAR(s.area, (10 - 0.5) * (8 - 0.5), 0.1 * 9.5 * 7.5);
+      EXPECT_NEAR(test::in_model(run, s.area, 2), (10 - 0.5) * (8 - 0.5), 0.1 * 9.5 * 7.5);
     }
   }
   EXPECT_EQ(mid, 1);
@@ -149,7 +150,7 @@ TEST(MedialMesh, BoxSheetsAreExactRegions) {
     const auto& fa = run.boundary.faces[mo.generators[s.generators[0].index()].members[0]];
     const auto& fb = run.boundary.faces[mo.generators[s.generators[1].index()].members[0]];
     if (std::abs(fa.plane_normal.z()) > 0.99 && std::abs(fb.plane_normal.z()) > 0.99) {
-      EXPECT_NEAR(s.area, 4.0 * 2.0, 1e-9);  // |x| <= 2, |y| <= 1 at z = 0
+      EXPECT_NEAR(test::in_model(run, s.area, 2), 4.0 * 2.0, 8e-9);  // |x| <= 2, |y| <= 1 at z = 0
       continue;
     }
     // Every other sheet ends on the convex edge between its two faces, with radius 0.

@@ -101,7 +101,8 @@ TEST(NetworkPaperCases, BossStreamlinesCrossTheConcaveCircleAndTheHole) {
       ASSERT_EQ(last.end, LineEnd::Streamline) << "line " << l;
       const int target = net.streamlines[last.end_target].singularity.value;
       ASSERT_TRUE(sing.lines.at(target).positive()) << "line " << l;
-      const Eigen::Vector3d here = sing.lines[l].polyline[1], there = sing.lines[target].polyline[1];
+      const Eigen::Vector3d here = test::in_model(c.run, sing.lines[l].polyline[1]),
+                            there = test::in_model(c.run, sing.lines[target].polyline[1]);
       EXPECT_LT((here.head<2>() + there.head<2>()).norm(), 0.05 * here.head<2>().norm())
           << "line " << l << ": the opposite point";
       // On the way, it crossed two sides of the negative points' square.
@@ -141,7 +142,7 @@ TEST(NetworkPaperCases, PlatePartitionSurfacesAreInradiusByThickness) {
     for (const PieceId root : net.roots[0]) {
       const int r = root.value;
       const auto& ps = c.run.partition.surfaces.at(net.streamlines[r].partition.index());
-      EXPECT_NEAR(ps.area, inradius * thickness, 0.03 * inradius * thickness) << spec;
+      EXPECT_NEAR(test::in_model(c.run, ps.area, 2), inradius * thickness, 0.03 * inradius * thickness) << spec;
       for (int leaf : leaves(net, r)) EXPECT_EQ(net.streamlines[leaf].end, LineEnd::Boundary) << spec;
     }
   }
@@ -162,7 +163,8 @@ TEST(NetworkPaperCases, LongPrismPartitionSurfacesSpanTheLength) {
     const double inradius = std::cos(M_PI / n), length = 6;  // builtin defaults: radius 1, length 6
     for (const auto& [g, pid] : net.line_partitions[0]) {
       const auto& ps = c.run.partition.surfaces.at(pid.index());
-      EXPECT_NEAR(ps.area, inradius * length, 0.03 * inradius * length) << spec << " generator " << g;
+      EXPECT_NEAR(test::in_model(c.run, ps.area, 2), inradius * length, 0.03 * inradius * length)
+          << spec << " generator " << g;
     }
   }
 }

@@ -180,7 +180,7 @@ TEST(NetworkSeams, TracesReachingATangentSeamCrossItThere) {
   const auto& lines = c.run.singularities.lines;
   int line = -1;
   for (size_t l = 0; l < lines.size(); ++l) {
-    const Eigen::Vector3d x = singular_point(lines[l]);
+    const Eigen::Vector3d x = test::in_model(c.run, singular_point(lines[l]));
     if (lines[l].type == network::SingularityType::Type2 && std::abs(x.z() - 2.5) < 0.1 && x.x() > 0.5 && x.y() > 0.5)
       line = static_cast<int>(l);
   }
@@ -188,10 +188,11 @@ TEST(NetworkSeams, TracesReachingATangentSeamCrossItThere) {
   int on_arc = 0, on_side = 0;
   for (const auto& s : net.streamlines) {
     if (s.parent.valid() || s.singularity.value != line) continue;
-    const Eigen::Vector3d x = s.polyline.back();
-    if (std::abs(std::hypot(x.x(), x.y()) - 2.5) < mo.spacing) {
+    const Eigen::Vector3d x = test::in_model(c.run, s.polyline.back());
+    const double spacing = test::in_model(c.run, mo.spacing);
+    if (std::abs(std::hypot(x.x(), x.y()) - 2.5) < spacing) {
       ++on_arc;
-    } else if (std::min(std::abs(x.x()), std::abs(x.y())) < 0.5 * mo.spacing) {
+    } else if (std::min(std::abs(x.x()), std::abs(x.y())) < 0.5 * spacing) {
       ++on_side;
       EXPECT_EQ(s.end, LineEnd::MedialEdge) << x.transpose();
       EXPECT_FALSE(s.children.empty()) << x.transpose();

@@ -24,16 +24,19 @@ int count(const network::Singularities& s, network::SingularityType type, int in
 
 // Paper Fig. 9: a short triangular prism has one negative Type-2 line, a pentagonal one positive.
 TEST(Singularities, ShortPrisms) {
-  const auto& tri = fields_run("builtin:short_prism").singularities;
+  const auto& tri_run = fields_run("builtin:short_prism");
+  const auto& tri = tri_run.singularities;
   EXPECT_EQ(tri.lines.size(), 1u);
   EXPECT_EQ(count(tri, network::SingularityType::Type2, +1), 1);
-  const auto& pent = fields_run("builtin:short_prism:n=5").singularities;
+  const auto& pent_run = fields_run("builtin:short_prism:n=5");
+  const auto& pent = pent_run.singularities;
   EXPECT_EQ(pent.lines.size(), 1u);
   EXPECT_EQ(count(pent, network::SingularityType::Type2, -1), 1);
   // The singular point is at the centre of the mid-surface.
-  for (const auto* s : {&tri, &pent}) {
+  for (const auto* run : {&tri_run, &pent_run}) {
+    const auto* s = &run->singularities;
     ASSERT_EQ(s->lines.size(), 1u);
-    const auto& mid = s->lines[0].polyline[1];
+    const Eigen::Vector3d mid = test::in_model(*run, s->lines[0].polyline[1]);
     EXPECT_LT(std::hypot(mid.x(), mid.y()), 0.1);
   }
 }
@@ -80,7 +83,7 @@ TEST(Singularities, FlipPrismLineEntersWhereTheFramesFlip) {
   ASSERT_EQ(entering.size(), 1u);
   const auto& in = *entering[0];
   EXPECT_TRUE(in.positive());
-  EXPECT_NEAR(in.polyline.front().z(), 3.0, 0.3);  // where b = 45°, halfway along
+  EXPECT_NEAR(test::in_model(run, in.polyline.front()).z(), 3.0, 0.3);  // where b = 45°, halfway along
   EXPECT_GT(in.polyline.size(), 3u);               // traced into the surface
   // The surface lies between the bottom (the plane y = 0) and the twisted face.
   const auto& s = mo.surfaces[in.surface.index()];
@@ -97,6 +100,6 @@ TEST(Singularities, FlipPrismLineEntersWhereTheFramesFlip) {
   EXPECT_TRUE(carried[0]->positive());
   EXPECT_EQ(carried[0]->edge, in.edge);
   double zmax = 0;
-  for (const auto& p : carried[0]->polyline) zmax = std::max(zmax, p.z());
+  for (const auto& p : carried[0]->polyline) zmax = std::max(zmax, test::in_model(run, p).z());
   EXPECT_NEAR(zmax, 3.0, 0.3);
 }

@@ -18,27 +18,28 @@ using test::leaves;
 TEST(PartitionOpenBorder, StripsEndingInsideTheSolidAreOpen) {
   const auto& c = test::network_case("builtin:box:lx=6,ly=4,lz=2");  // |x| ≤ 3, |y| ≤ 2, |z| ≤ 1
   using V = Eigen::Vector3d;
-  auto surface = [](int id, double x0, double x1, double zfoot) {
+  const auto& n = c.run.solid.normalisation;  // the strips in the box's own units, stored normalised
+  auto surface = [&](int id, double x0, double x1, double zfoot) {
     partition::PartitionSurface ps;
     ps.id = PartitionId(id);
     partition::Strip st;
     for (int i = 0; i <= 8; ++i) {
       const double x = x0 + (x1 - x0) * i / 8;
-      st.line.push_back(V(x, 0, 0));
-      st.feet.push_back(V(x, 0, zfoot));
+      st.line.push_back(n.from_model(V(x, 0, 0)));
+      st.feet.push_back(n.from_model(V(x, 0, zfoot)));
     }
     ps.strips.push_back(st);
     return ps;
   };
-  const double tol = 1e-6, cell = 0.5;
+  const double tol = 1e-6 * n.scale, cell = 0.5 * n.scale;
   const auto up = surface(0, -3, 3, 1), down = surface(1, -3, 3, -1);
   const auto alone = partition::open_border({up}, *c.exact, tol, cell);
-  EXPECT_NEAR(alone.length, 6, 1e-9);  // its medial line, x from -3 to 3 at z = 0
+  EXPECT_NEAR(test::in_model(c.run, alone.length), 6, 1e-9);  // its medial line, x from -3 to 3 at z = 0
   EXPECT_EQ(alone.worst_surface, PartitionId(0));
-  EXPECT_NEAR(alone.worst, 1, 1e-9);    // the middle of the line is 1 from the top and bottom
+  EXPECT_NEAR(test::in_model(c.run, alone.worst), 1, 1e-9);  // the middle of the line is 1 from the top and bottom
   EXPECT_EQ(partition::open_border({up, down}, *c.exact, tol, cell).length, 0);
   const auto shorter = partition::open_border({surface(0, -1, 1, 1), surface(1, -1, 1, -1)}, *c.exact, tol, cell);
-  EXPECT_NEAR(shorter.length, 4, 1e-9);  // the four end segments at x = ±1
+  EXPECT_NEAR(test::in_model(c.run, shorter.length), 4, 1e-9);  // the four end segments at x = ±1
 }
 
 // The flip prism: its positive Type-1 line runs up the axis, then enters the sheet of the
@@ -57,7 +58,7 @@ TEST(PartitionOpenBorder, FlipPrismTransitionCutsTheWholeSection) {
   for (const auto& l : flip_run.run.singularities.lines)
     if (l.type == network::SingularityType::Type1 && !l.surface.valid()) carried = &l;
   ASSERT_NE(carried, nullptr);
-  const double z_t = carried->polyline.back().z();
+  const double z_t = test::in_model(flip_run.run, carried->polyline.back()).z();
   EXPECT_GT(z_t, 1);
   EXPECT_LT(z_t, 5);
   const double deg = std::acos(-1.0) / 180;
@@ -70,7 +71,7 @@ TEST(PartitionOpenBorder, FlipPrismTransitionCutsTheWholeSection) {
       const Eigen::Vector3d n = (ps.points[t[1]] - ps.points[t[0]]).cross(ps.points[t[2]] - ps.points[t[0]]);
       if (n.norm() > 0 && std::abs(n.normalized().z()) > 0.95) flat += 0.5 * n.norm();
     }
-  EXPECT_NEAR(flat, section, 0.05 * section);
+  EXPECT_NEAR(test::in_model(flip_run.run, flat, 2), section, 0.05 * section);
   int from_transition = 0;
   for (const auto& sl : flip_run.run.network.streamlines)
     from_transition += !sl.parent.valid() && (sl.polyline.front() - carried->polyline.back()).norm() < 1e-9;
@@ -116,7 +117,9 @@ TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
     ASSERT_EQ(ps.strips.size(), 2u);  // the sheet, and its bottom root's strip onto the end face
     EXPECT_LT(distance(ps, mid), 1e-6 * diag);
     // It runs to corner edge A (x = y = 0) or B (x = 2, y = 0) at that height.
-    const double da = distance(ps, {0, 0, mid.z()}), db = distance(ps, {2, 0, mid.z()});
+    const auto& n = c.run.solid.normalisation;
+    const double z = n.to_model(mid).z();
+    const double da = distance(ps, n.from_model({0, 0, z})), db = distance(ps, n.from_model({2, 0, z}));
     EXPECT_LT(std::min(da, db), 1e-4 * diag);
     corners.insert(da < db ? 0 : 1);
     // It lies on its medial sheet: every point of its rulings as far from the sheet's one face
@@ -144,7 +147,8 @@ TEST(PartitionSheets, FlipPrismCornerSheetsArePartitionSurfaces) {
     EXPECT_EQ(root.end, LineEnd::Boundary);
     EXPECT_EQ(root.partition, sp.partition);
     EXPECT_LT((root.polyline.front() - axis.front()).norm(), 1e-9 * diag);
-    EXPECT_LT(std::min(root.polyline.back().norm(), (root.polyline.back() - Eigen::Vector3d(2, 0, 0)).norm()), 1e-9 * diag);
+    const Eigen::Vector3d end = n.to_model(root.polyline.back());
+    EXPECT_LT(std::min(end.norm(), (end - Eigen::Vector3d(2, 0, 0)).norm()), 1e-9 * n.to_model(diag, 1));
     const auto& edge = mo.edges[root.edge.index()];
     for (size_t k = 0; k < root.polyline.size(); ++k) {  // the medial edge's points: its balls touch the boundary
       EXPECT_NEAR(root.radius[k], c.exact->distance_to_boundary(root.polyline[k]), 1e-4 * diag) << k;
