@@ -6,6 +6,8 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO ?= builtin:short_prism:n=5
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_LABELS ?= unit|model
+# model.invariance repeats model.pipeline's runs on moved copies: nothing new for the sanitizers.
+SANITIZE_EXCLUDE ?= model.invariance
 
 .PHONY: all deps configure build demo test sanitize bench compare clean
 
@@ -32,7 +34,7 @@ test: build
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEDIALHEX_SANITIZE=ON
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
-	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) -L '$(SANITIZE_LABELS)'
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) -L '$(SANITIZE_LABELS)' -E '$(SANITIZE_EXCLUDE)'
 
 # Runs every benchmark in bench/ and writes docs/benchmarks.md (generated: never edit it by hand).
 bench: configure
