@@ -4,7 +4,8 @@
 // B-spline (each copy written to a BREP file and read back, as a user's file would be). Prints one
 // Markdown table: per model and copy the route, blocks, hexes and min / avg scaled Jacobian.
 //   invariance [--copies NAME,NAME...] MODEL...   (files or builtin:NAME specs; copies: given,
-//   x1e-3, x1e3, x1024, moved, turned, bsplines; default all)
+//   x1e-3, x1e3, x1024, moved, turned, bsplines; default all). With MHX_KEEP set, the copies'
+//   BREP files stay in the temporary folder, to be run or looked at.
 #include <unistd.h>
 
 #include <cstdio>
