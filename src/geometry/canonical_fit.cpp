@@ -150,9 +150,14 @@ Vector3d plane_normal(const std::vector<Vector3d>& points) {
   return Eigen::SelfAdjointEigenSolver<Matrix3d>(cov).eigenvectors().col(0);
 }
 
+// The least-squares systems have a fixed number of columns: libgmsh exports its own copies of
+// Eigen's decompositions of dynamic-size matrices, and an executable's copy of the same symbol
+// would serve Gmsh too, with other allocation settings (under the sanitizers it frees memory the
+// other copy allocated).
+
 /// Centre and radius (x, y, r) of the algebraic least-squares circle through `p`.
 std::optional<Vector3d> fit_circle(const std::vector<Vector2d>& p) {
-  Eigen::MatrixXd a(p.size(), 3);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> a(p.size(), 3);
   Eigen::VectorXd b(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     a.row(i) << 2 * p[i].x(), 2 * p[i].y(), 1;
@@ -166,7 +171,7 @@ std::optional<Vector3d> fit_circle(const std::vector<Vector2d>& p) {
 
 /// Centre and radius of the algebraic least-squares sphere through the cloud.
 std::optional<std::pair<Vector3d, double>> fit_sphere_centre(const Cloud& c) {
-  Eigen::MatrixXd a(c.x.size(), 4);
+  Eigen::Matrix<double, Eigen::Dynamic, 4> a(c.x.size(), 4);
   Eigen::VectorXd b(c.x.size());
   for (std::size_t i = 0; i < c.x.size(); ++i) {
     a.row(i) << 2 * c.x[i].x(), 2 * c.x[i].y(), 2 * c.x[i].z(), 1;
