@@ -92,6 +92,7 @@ add_executable(test_fuzz app/fuzz_test.cpp)
 target_link_libraries(test_fuzz PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_fuzz PRIVATE MEDIALHEX_MODELS_DIR="${MODELS_DIR}"
                            MEDIALHEX_BINARY="$<TARGET_FILE:medialhex>")
+target_include_directories(test_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_fuzz medialhex)
 mhx_test(model.fuzz test_fuzz model 30)
 

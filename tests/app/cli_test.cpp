@@ -16,6 +16,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "test_support.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -76,15 +78,6 @@ fs::path edited_model(const std::string& model, const std::string& from, const s
   return edited ? path : fs::path();
 }
 
-/// Lines of stderr that are errors (progress lines start with "[medialhex]").
-std::vector<std::string> error_lines(const std::string& err) {
-  std::vector<std::string> lines;
-  std::istringstream is(err);
-  for (std::string l; std::getline(is, l);)
-    if (l.rfind("[medialhex]", 0) != 0 && !l.empty()) lines.push_back(l);
-  return lines;
-}
-
 nlohmann::json without_times(nlohmann::json j) {
   j.erase("time");
   return j;
@@ -140,7 +133,7 @@ TEST(Cli, FieldsWritesFilesAndReportKeys) {
   const fs::path none = fresh_dir("fields_missing");
   const Result bad = run("fields /nonexistent.step -o " + none.string());
   EXPECT_EQ(bad.code, 3);
-  EXPECT_EQ(error_lines(bad.err).size(), 1u);
+  EXPECT_EQ(mhx::test::error_lines(bad.err).size(), 1u);
   EXPECT_FALSE(fs::exists(none));
 }
 
@@ -171,7 +164,7 @@ TEST(Cli, NetworkWritesFilesAndReportKeys) {
   const fs::path none = fresh_dir("network_missing");
   const Result bad = run("network /nonexistent.step -o " + none.string());
   EXPECT_EQ(bad.code, 3);
-  EXPECT_EQ(error_lines(bad.err).size(), 1u);
+  EXPECT_EQ(mhx::test::error_lines(bad.err).size(), 1u);
   EXPECT_FALSE(fs::exists(none));
 }
 
@@ -226,7 +219,7 @@ TEST(Cli, OptionsAreCheckedInPlainWords) {
     const fs::path out = fresh_dir("options");
     const Result r = run("run builtin:box -q " + args + " -o " + out.string());
     EXPECT_EQ(r.code, 3) << args << ": " << r.err;
-    const auto lines = error_lines(r.err);
+    const auto lines = mhx::test::error_lines(r.err);
     ASSERT_EQ(lines.size(), 1u) << args << ":\n" << r.err;
     EXPECT_NE(lines[0].find(what), std::string::npos) << lines[0];
     EXPECT_LT(lines[0].size(), 160u) << lines[0];
@@ -240,7 +233,7 @@ TEST(Cli, SizeGuardStopsBeforeMeshingAndNamesASizeThatFits) {
   const fs::path out = fresh_dir("guard");
   const Result tiny = run("run builtin:box -q --size 0.01 -o " + out.string());  // 48 million hexes
   EXPECT_EQ(tiny.code, 3) << tiny.err;
-  ASSERT_EQ(error_lines(tiny.err).size(), 1u) << tiny.err;
+  ASSERT_EQ(mhx::test::error_lines(tiny.err).size(), 1u) << tiny.err;
   EXPECT_NE(tiny.err.find("4.8e+07 hexes"), std::string::npos) << tiny.err;
   EXPECT_FALSE(fs::exists(out));
   const Result few = run("run builtin:box -q --max-hexes 500 -o " + out.string());
@@ -348,7 +341,7 @@ TEST(Cli, RunThatCannotDecomposeSaysWhereAndKeepsEarlierStages) {
   const Result r = run("run " + std::string(MEDIALHEX_MODELS_DIR) + "/hexme/s04o_tetrahedron.step --medial-only -o " +
                        out.string());
   EXPECT_EQ(r.code, 4);
-  const auto lines = error_lines(r.err);
+  const auto lines = mhx::test::error_lines(r.err);
   ASSERT_EQ(lines.size(), 1u) << r.err;
   EXPECT_NE(lines[0].find("decompose"), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("region 0"), std::string::npos) << lines[0];
@@ -408,7 +401,7 @@ TEST(Cli, BadInputIsOneLineNonZeroAndWritesNothing) {
     const fs::path out = fresh_dir("bad");
     const Result r = run("medial " + input + " -o " + out.string());
     EXPECT_NE(r.code, 0) << input;
-    const auto lines = error_lines(r.err);
+    const auto lines = mhx::test::error_lines(r.err);
     ASSERT_EQ(lines.size(), 1u) << input << ":\n" << r.err;
     EXPECT_NE(lines[0].find(input), std::string::npos) << lines[0];
     EXPECT_NE(lines[0].find(what), std::string::npos) << lines[0];

@@ -25,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include "test_support.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -256,15 +258,6 @@ std::vector<Outcome> run_all(const std::vector<Mutant>& mutants) {
   return outcomes;
 }
 
-/// Lines of stderr that are errors (progress lines start with "[medialhex]").
-std::vector<std::string> error_lines(const std::string& err) {
-  std::vector<std::string> lines;
-  std::istringstream is(err);
-  for (std::string l; std::getline(is, l);)
-    if (l.rfind("[medialhex]", 0) != 0 && !l.empty()) lines.push_back(l);
-  return lines;
-}
-
 std::string last_progress_line(const std::string& err) {
   std::string last;
   std::istringstream is(err);
@@ -281,7 +274,7 @@ std::string problem(const Mutant& m, const Outcome& o) {
   for (const auto& e : fs::directory_iterator(m.dir))
     if (e.path().filename().string().rfind(".out.", 0) == 0) return "left " + e.path().filename().string();
   const fs::path out = m.dir / "out";
-  const auto errors = error_lines(slurp(m.dir / "stderr"));
+  const auto errors = mhx::test::error_lines(slurp(m.dir / "stderr"));
   if (o.code != 0) {
     if (fs::exists(out)) return "exit code " + std::to_string(o.code) + " but OUTDIR exists";
     if (errors.size() != 1) return std::to_string(errors.size()) + " error lines, expected one";
@@ -342,7 +335,7 @@ TEST(Fuzz, MedialOnMutatedStepFilesFailsCleanlyOrSucceeds) {
       continue;
     }
     const std::string err = slurp(m.dir / "stderr");
-    const auto errors = error_lines(err);
+    const auto errors = mhx::test::error_lines(err);
     ADD_FAILURE() << m.model << " kind " << to_string(m.kind) << " seed " << m.seed << ": " << why << " (" << o.seconds
                   << " s)\n  first error line: " << (errors.empty() ? "(none)" : errors[0])
                   << "\n  last progress line: " << last_progress_line(err) << "\n  reproduce: " << MEDIALHEX_BINARY

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <filesystem>
 #include <initializer_list>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,15 @@ inline std::string model_path(const std::string& file) { return std::string(MEDI
 /// and two checkouts' test runs may share the directory): `name` prefixed with the process id.
 inline std::filesystem::path temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("medialhex_" + std::to_string(::getpid()) + "_" + name);
+}
+
+/// Lines of a run's stderr that are errors (progress lines start with "[medialhex]").
+inline std::vector<std::string> error_lines(const std::string& err) {
+  std::vector<std::string> lines;
+  std::istringstream is(err);
+  for (std::string l; std::getline(is, l);)
+    if (l.rfind("[medialhex]", 0) != 0 && !l.empty()) lines.push_back(l);
+  return lines;
 }
 
 /// Built-in model specs every stage is tested on.
