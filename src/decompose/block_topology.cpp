@@ -380,4 +380,45 @@ CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle, doubl
   return out;
 }
 
+SideMismatch mismatched_sides(const std::vector<TopoDS_Solid>& solids, const std::vector<CubeTopology>& cubes) {
+  // Faces and vertices numbered over all regions (shared ones once), the regions of each face.
+  TopTools_IndexedMapOfShape faces, vertices;
+  std::vector<std::vector<int>> owners;
+  for (size_t i = 0; i < solids.size(); ++i)
+    for (TopExp_Explorer f(solids[i], TopAbs_FACE); f.More(); f.Next()) {
+      const int k = faces.Add(f.Current()) - 1;
+      if (k >= static_cast<int>(owners.size())) owners.resize(k + 1);
+      if (std::find(owners[k].begin(), owners[k].end(), static_cast<int>(i)) == owners[k].end())
+        owners[k].push_back(static_cast<int>(i));
+    }
+  // Each cube's sides by their sorted corners.
+  auto corners_of = [&](const CubeTopology& c, int s) {
+    std::array<int, 4> k;
+    for (int j = 0; j < 4; ++j) k[j] = vertices.Add(c.corners[kCubeSides[s][j]]);
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::set<std::pair<int, std::array<int, 4>>> sides;
+  for (size_t i = 0; i < cubes.size(); ++i)
+    if (cubes[i].ok)
+      for (int s = 0; s < 6; ++s) sides.emplace(static_cast<int>(i), corners_of(cubes[i], s));
+  SideMismatch out;
+  for (size_t i = 0; i < cubes.size(); ++i) {
+    if (!cubes[i].ok) continue;
+    for (int s = 0; s < 6; ++s) {
+      const std::array<int, 4> key = corners_of(cubes[i], s);
+      int unmatched = -1;
+      for (const TopoDS_Face& f : cubes[i].sides[s]) {
+        const int k = faces.FindIndex(f) - 1;
+        if (k < 0) continue;
+        for (int j : owners[k])
+          if (j != static_cast<int>(i) && cubes[j].ok && !sides.count({j, key})) unmatched = j;
+      }
+      if (unmatched < 0) continue;
+      if (out.count++ == 0) out.block = static_cast<int>(i), out.neighbour = unmatched;
+    }
+  }
+  return out;
+}
+
 }  // namespace mhx::decompose

@@ -58,4 +58,18 @@ gp_Vec outward_normal(const TopoDS_Face& face, const gp_Pnt& p);
 CubeTopology cube_topology(const TopoDS_Solid& solid, double smooth_angle, double sliver_width,
                            const TopTools_DataMapOfShapeInteger& origin);
 
+/// \brief Where two blocks' cubes do not match: a side of one cube whose faces a neighbouring
+/// region shares, but which is not a side of the neighbour's cube with the same four corners
+/// (a T-junction, or a sliver between two cuts that one cube takes into a side and the other
+/// into an edge). Structured meshes of the two cannot meet node to node there.
+struct SideMismatch {
+  int count = 0;                 ///< sides without their match
+  int block = -1, neighbour = -1;  ///< the first such side: its region and the neighbour, as indices
+};
+
+/// \brief The sides of `cubes` (one per region of `solids`, adjacent regions sharing their common
+/// faces) that their neighbours' cubes do not have. Regions that are not cubes (`ok` false) are
+/// neither checked nor counted as neighbours: they are meshed by other means.
+SideMismatch mismatched_sides(const std::vector<TopoDS_Solid>& solids, const std::vector<CubeTopology>& cubes);
+
 }  // namespace mhx::decompose

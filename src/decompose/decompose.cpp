@@ -416,6 +416,7 @@ struct SplitResult {
   std::set<int> internal_keys;            ///< the keys of the tools they come from
   double volume = 0;                      ///< Σ volumes
   int invalid = 0;
+  SideMismatch mismatch;                  ///< sides of the regions' cubes their neighbours lack
   bool ok = false;
 };
 
@@ -459,6 +460,17 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
   return out;
 }
 
+/// The sides of the logical cubes of `r`'s valid regions (slivers, below `sliver_volume`, left
+/// out: they are dropped) that their neighbours' cubes do not have.
+SideMismatch cube_mismatch(const SplitResult& r, const DecomposeParams& params, double diagonal, double sliver_volume) {
+  std::vector<CubeTopology> cubes(r.solids.size());
+  for (size_t i = 0; i < r.solids.size(); ++i)
+    if (!r.invalid_ids[i] && std::abs(r.volumes[i]) >= sliver_volume)
+      cubes[i] = cube_topology(r.solids[i], params.smooth_angle_deg * std::numbers::pi / 180,
+                               params.sliver_width * diagonal, r.origin);
+  return mismatched_sides(r.solids, cubes);
+}
+
 /// Splits with each fuzzy value of `params` in turn until one is accepted; the best result
 /// and its volume error (the fuzzy value used in `fuzzy_used`).
 std::pair<SplitResult, double> split_until_accepted(const TopoDS_Shape& shape,
@@ -488,21 +500,27 @@ std::pair<SplitResult, double> split_until_accepted(const TopoDS_Shape& shape,
       continue;
     }
     const double err = std::abs(r.volume - solid_volume) / solid_volume;
+    r.mismatch = cube_mismatch(r, params, diagonal, params.sliver_volume * solid_volume);
     if (!tools.empty())
       ctx.info("decompose: fuzzy " + std::to_string(rel) + " of the diagonal: " + std::to_string(r.solids.size()) +
                " regions, " + std::to_string(r.invalid) + " invalid, " + std::to_string(r.internal) +
-               " cut faces inside regions, volume error " + std::to_string(err) + ", " +
+               " cut faces inside regions, " + std::to_string(r.mismatch.count) +
+               " cube sides without their match, volume error " + std::to_string(err) + ", " +
                std::to_string(secs) + " s");
     // Best: fewest invalid regions, then fewest cut faces left inside a region (a cut the
-    // splitter did not make, e.g. at too tight a fuzzy value for faces that nearly meet),
-    // then the volume.
-    const auto rank = [](const SplitResult& x, double e) { return std::make_tuple(x.invalid, x.internal, e); };
+    // splitter did not make, e.g. at too tight a fuzzy value for faces that nearly meet), then
+    // fewest cube sides without their match (two cuts nearly meeting, kept apart at too tight a
+    // fuzzy value), then the volume.
+    const auto rank = [](const SplitResult& x, double e) {
+      return std::make_tuple(x.invalid, x.internal, x.mismatch.count, e);
+    };
     if (!best.ok || rank(r, err) < rank(best, best_err)) {
       best = std::move(r);
       best_err = err;
       fuzzy_used = fuzzy;
     }
-    if (best.invalid == 0 && best.internal == 0 && best_err < params.volume_tolerance) break;
+    if (best.invalid == 0 && best.internal == 0 && best.mismatch.count == 0 && best_err < params.volume_tolerance)
+      break;
   }
   return {std::move(best), best_err};
 }
@@ -549,11 +567,13 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
   std::vector<double> kept_volumes;
   std::vector<Vec3> kept_centroids;
   std::string which;  // the invalid regions, by their ids after the slivers are dropped
+  std::vector<int> kept_id(best.solids.size(), -1);
   for (size_t i = 0; i < best.solids.size(); ++i) {
     if (std::abs(best.volumes[i]) < sliver) {
       ++out.slivers;
       continue;
     }
+    kept_id[i] = static_cast<int>(kept.size());
     if (best.invalid_ids[i]) which += (which.empty() ? "region " : ", ") + std::to_string(kept.size());
     kept.push_back(best.solids[i]);
     kept_volumes.push_back(best.volumes[i]);
@@ -569,6 +589,11 @@ Decomposition decompose_occ(const geometry::Solid& solid, const geometry::Bounda
                                            " cut faces end inside a region (the partition surfaces do not close it)" +
                                            surface_list(best.internal_keys, last_surface)
                                      : std::string());
+  if (out.problem.empty() && best.mismatch.count > 0)
+    out.problem = "regions " + std::to_string(kept_id[best.mismatch.block]) + " and " +
+                  std::to_string(kept_id[best.mismatch.neighbour]) + " meet at a side with different corners (" +
+                  std::to_string(best.mismatch.count) +
+                  " cube sides without their match: a T-junction, or two cuts that nearly meet)";
   out.internal_faces = best.internal;
   for (int key : best.internal_keys)
     if (key <= last_surface) out.internal_surfaces.push_back(key);

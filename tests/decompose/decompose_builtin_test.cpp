@@ -133,3 +133,42 @@ TEST(Decompose, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
   EXPECT_EQ(d.internal_surfaces, std::vector<int>{1});
   EXPECT_LT(d.volume_error, 1e-6);
 }
+
+// Two cuts that nearly meet: a box cut into quadrants by four half-planes from its axis, the
+// western one shifted by 5e-4 of the diagonal, between the two fuzzy values. Split at the
+// tighter value only, the cuts stay apart: the quadrants are cubes, but the western ones' sides
+// towards x = centre end at the shifted line and the eastern ones' at the axis, so their
+// meshes could not meet node to node; the split says so. At the looser value the ends merge
+// and the four cubes match side for side.
+TEST(Decompose, CutsThatNearlyMeetGiveMatchingCubesOnlyWhenMerged) {
+  using V = Eigen::Vector3d;
+  const auto solid = geometry::load_solid("builtin:box");
+  const auto boundary = geometry::build_boundary_model(solid);
+  const auto& bb = boundary.bbox;
+  const V lo = bb.min() - V::Constant(1), hi = bb.max() + V::Constant(1);
+  const double x = bb.center().x(), y = bb.center().y(), shift = 5e-4 * boundary.diagonal;
+  const auto strip = [&](const V& p, const V& q, int id) {
+    return geometry::RuledStrip{{V(p.x(), p.y(), hi.z()), V(q.x(), q.y(), hi.z())},
+                                {V(p.x(), p.y(), lo.z()), V(q.x(), q.y(), lo.z())}, id};
+  };
+  const auto faces = geometry::make_ruled_faces({strip(V(x, y, 0), V(x, hi.y(), 0), 0),  // north
+                                                 strip(V(x, y, 0), V(hi.x(), y, 0), 1),  // east
+                                                 strip(V(x, lo.y(), 0), V(x, y, 0), 2),  // south
+                                                 strip(V(lo.x(), y + shift, 0), V(x, y + shift, 0), 3)},  // west
+                                                nullptr, 1e-3 * boundary.diagonal);
+  ASSERT_EQ(faces.size(), 4u);
+  decompose::DecomposeParams params;
+  params.cut_concave = params.cut_holes = false;
+  params.fuzzy = {1e-4};
+  const auto tight = decompose::decompose_solid(solid, boundary, faces, params);
+  ASSERT_EQ(tight.blocks.size(), 4u);
+  for (const auto& b : tight.blocks) EXPECT_EQ(b.kind, decompose::BlockKind::Mappable);
+  EXPECT_NE(tight.problem.find("different corners"), std::string::npos) << tight.problem;
+  params.fuzzy = {1e-4, 1e-3};
+  const auto loose = decompose::decompose_solid(solid, boundary, faces, params);
+  EXPECT_TRUE(loose.problem.empty()) << loose.problem;
+  EXPECT_NEAR(loose.fuzzy, 1e-3 * boundary.diagonal, 1e-12 * boundary.diagonal);
+  ASSERT_EQ(loose.blocks.size(), 4u);
+  for (const auto& b : loose.blocks) EXPECT_EQ(b.kind, decompose::BlockKind::Mappable);
+  EXPECT_LT(loose.volume_error, 1e-6);
+}
