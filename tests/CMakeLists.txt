@@ -65,9 +65,9 @@ function(mhx_pipeline_test target)
 endfunction()
 
 mhx_pipeline_test(test_models ${BUILTIN_TESTS} network/network_motion_test.cpp partition/partition_seeds_test.cpp)
-mhx_test(model.pipeline test_models model 100 --gtest_filter=-*NetworkRobustness.*:*PartitionSeeds.*:*Invariance*)
+mhx_test(model.pipeline test_models model 100 --gtest_filter=-*NetworkRobustness.*:*PartitionSeeds.*:*MeshSeeds.*:*Invariance*)
 mhx_test(model.motion test_models model 50 --gtest_filter=*NetworkRobustness.*)
-mhx_test(model.seeds test_models model 50 --gtest_filter=*PartitionSeeds.*)
+mhx_test(model.seeds test_models model 50 --gtest_filter=*PartitionSeeds.*:*MeshSeeds.*)
 mhx_test(model.invariance test_models model 60 --gtest_filter=*Invariance*)
 
 mhx_pipeline_test(test_hexme ${HEXME_TESTS})

@@ -1,7 +1,8 @@
 // The closure does not hang on one sampling: other sampling seeds close the paper's plates, the
-// bosses and the bracket too.
+// bosses and the bracket too, and give the hexagonal prism the same blocks and hexes.
 #include <gtest/gtest.h>
 
+#include <optional>
 
 #include "network_support.h"
 
@@ -32,3 +33,28 @@ INSTANTIATE_TEST_SUITE_P(Models, PartitionSeeds,
                                            "builtin:disc_boss", "builtin:plate_cyl_boss", "builtin:block_hole",
                                            "builtin:l_bracket"),
                          [](const auto& info) { return test::model_name(info.param); });
+
+// The blocks must not follow the samples either. In the hexagonal prism six partition surfaces
+// end on its axis, a little apart at some samplings (cuts that nearly meet); at every seed it
+// gives the same route, blocks and hexes, conformal, the least scaled Jacobian within 0.02.
+TEST(MeshSeeds, HexagonalPrismKeepsItsBlocksAndHexes) {
+  const geometry::Solid solid = geometry::load_solid("builtin:long_prism:n=6");
+  std::optional<app::Run> first;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    app::Options options;
+    options.medial.seed = seed;
+    app::Run run = app::run_pipeline(solid, options, Context());
+    ASSERT_FALSE(run.failure) << "seed " << seed << ": " << run.failure->what();
+    ASSERT_TRUE(run.mesh) << "seed " << seed;
+    EXPECT_EQ(run.quality.nonconformal_faces, 0) << "seed " << seed;
+    EXPECT_EQ(run.quality.inverted, 0) << "seed " << seed;
+    if (!first) {
+      first = std::move(run);
+      continue;
+    }
+    EXPECT_EQ(run.report.at("route"), first->report.at("route")) << "seed " << seed;
+    EXPECT_EQ(run.blocks.blocks.size(), first->blocks.blocks.size()) << "seed " << seed;
+    EXPECT_EQ(run.mesh->mesh.hexes.size(), first->mesh->mesh.hexes.size()) << "seed " << seed;
+    EXPECT_NEAR(run.quality.min_scaled_jacobian, first->quality.min_scaled_jacobian, 0.02) << "seed " << seed;
+  }
+}
