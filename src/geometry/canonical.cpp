@@ -241,6 +241,32 @@ std::optional<Mapped> degenerate_pcurve(const ParameterMap& map, const UvBox& bo
 
 /// The pcurve on the new surface of `edge`'s use by `face`, within `target` of its 3D curve if
 /// 16 to 128 samples per C2 span reach it and within `limit` in any case; none otherwise.
+/// The parameters in [f, l] between which `curve` is C2, both ends included: a pcurve is fitted
+/// piecewise between them, as a smooth fit across a kink in the parametrisation misses it. The
+/// adaptor's intervals, and a B-spline's knots of multiplicity above degree − 2 (moved by periods
+/// into the range): OpenCASCADE's adaptor gives a periodic B-spline one interval, and a circle
+/// stored as a B-spline is a periodic rational quadratic with double knots.
+std::vector<double> c2_breaks(const Handle(Geom_Curve) & curve, double f, double l) {
+  std::vector<double> breaks;
+  const GeomAdaptor_Curve adaptor(curve, f, l);
+  TColStd_Array1OfReal intervals(1, adaptor.NbIntervals(GeomAbs_C2) + 1);
+  adaptor.Intervals(intervals, GeomAbs_C2);
+  for (int k = intervals.Lower(); k <= intervals.Upper(); ++k) breaks.push_back(intervals(k));
+  if (const Handle(Geom_BSplineCurve) bs = Handle(Geom_BSplineCurve)::DownCast(curve)) {
+    const double period = bs->IsPeriodic() ? bs->Period() : 0, margin = 1e-9 * (l - f);
+    for (int k = 1; k <= bs->NbKnots(); ++k) {
+      if (bs->Multiplicity(k) <= bs->Degree() - 2) continue;
+      double t = bs->Knot(k);
+      if (period > 0) t = f + std::fmod(std::fmod(t - f, period) + period, period);
+      if (t > f + margin && t < l - margin) breaks.push_back(t);
+    }
+  }
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end(), [&](double a, double b) { return b - a <= 1e-9 * (l - f); }),
+               breaks.end());
+  return breaks;
+}
+
 std::optional<Mapped> map_pcurve(const ParameterMap& map, const UvBox& box, const TopoDS_Edge& edge,
                                  const TopoDS_Face& face, const TopLoc_Location& surface_location, double target,
                                  double limit) {
@@ -256,11 +282,7 @@ std::optional<Mapped> map_pcurve(const ParameterMap& map, const UvBox& box, cons
   if (curve.IsNull() || !BRep_Tool::SameParameter(edge) || !BRep_Tool::SameRange(edge)) return std::nullopt;
   const gp_Trsf to_local = (surface_location.Inverted() * loc).Transformation();
   const GeomAdaptor_Surface& surface = map.surface();
-  std::vector<double> breaks;
-  const GeomAdaptor_Curve adaptor(curve, f, l);
-  TColStd_Array1OfReal intervals(1, adaptor.NbIntervals(GeomAbs_C2) + 1);
-  adaptor.Intervals(intervals, GeomAbs_C2);
-  for (int k = intervals.Lower(); k <= intervals.Upper(); ++k) breaks.push_back(intervals(k));
+  const std::vector<double> breaks = c2_breaks(curve, f, l);
   if (surface.GetType() == GeomAbs_Plane) {
     if (const auto c = curve_on_plane(curve, to_local, surface.Plane()); !c.IsNull()) {
       const double dev = pcurve_deviation(c, curve, to_local, surface, breaks, 64);

@@ -24,6 +24,7 @@
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
@@ -41,6 +42,7 @@
 #include <TopoDS.hxx>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <gp_Ax2.hxx>
 #include <gp_GTrsf.hxx>
 #include <gp_Trsf.hxx>
@@ -50,6 +52,7 @@
 
 #include "geometry/geometry.h"
 #include "geometry/occ_solid.h"
+#include "test_support.h"
 
 using namespace mhx::geometry;
 
@@ -255,6 +258,22 @@ std::vector<std::pair<std::string, TopoDS_Shape>> builtins() {
 
 TEST(Canonical, BuiltinModelsComeBack) {
   for (const auto& [name, shape] : builtins()) expect_round_trip(shape, name);
+}
+
+// As a user's file gives them: the B-spline copies written as BREP and read back. Their circles
+// are then periodic rational quadratics with double knots (kinks in the parametrisation that
+// OpenCASCADE's adaptor does not report for a periodic curve); the pcurves are fitted between
+// the knots, and the holes and rims come back as cylinders.
+TEST(Canonical, BuiltinModelsReadBackFromBRepFilesComeBack) {
+  const std::filesystem::path path = mhx::test::temp_path("canonical_read_back.brep");
+  for (const auto& [name, shape] : builtins()) {
+    ASSERT_TRUE(BRepTools::Write(nurbs(shape), path.c_str())) << name;
+    TopoDS_Shape read;
+    BRep_Builder builder;
+    ASSERT_TRUE(BRepTools::Read(read, path.c_str(), builder)) << name;
+    expect_recognised(shape, read, name + " read back");
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(Canonical, ToleranceFollowsTheModelSize) {
