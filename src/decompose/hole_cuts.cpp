@@ -17,6 +17,7 @@
 #include <TopoDS_Vertex.hxx>
 #include <gp_Ax1.hxx>
 #include <gp_Ax3.hxx>
+#include <gp_Lin.hxx>
 #include <gp_Pln.hxx>
 #include <algorithm>
 #include <cmath>
@@ -29,6 +30,22 @@
 namespace mhx::decompose {
 
 namespace {
+
+/// The line of a straight edge: its curve's if that is a line, else its chord's if the curve keeps
+/// within `tolerance` of it (a line stored as a B-spline, as some exporters and converters write
+/// them); none for a curved edge.
+std::optional<gp_Lin> straight_line(const TopoDS_Edge& edge, double tolerance) {
+  const BRepAdaptor_Curve c(edge);
+  if (c.GetType() == GeomAbs_Line) return c.Line();
+  const double t0 = c.FirstParameter(), t1 = c.LastParameter();
+  const gp_Pnt a = c.Value(t0), b = c.Value(t1);
+  if (!(a.Distance(b) > tolerance)) return std::nullopt;
+  const gp_Lin chord(a, gp_Dir(gp_Vec(a, b)));
+  constexpr int kSamples = 16;
+  for (int k = 1; k < kSamples; ++k)
+    if (chord.Distance(c.Value(t0 + (t1 - t0) * k / kSamples)) > tolerance) return std::nullopt;
+  return chord;
+}
 
 /// A ring O-grid around a hole of radius `hole_r` (axis `axis`) in a cap whose outer wire is a
 /// polygon of straight sides: a plane parallel to each side at distance a from the axis (a =
@@ -44,10 +61,10 @@ bool ring_cuts(const std::vector<TopoDS_Edge>& sides, const TopoDS_Face& cap, co
   // In-plane offset of each side from the axis: unit normal towards the side, distance.
   std::vector<std::pair<gp_Vec, double>> lines;
   for (const auto& e : sides) {
-    BRepAdaptor_Curve c(e);
-    if (c.GetType() != GeomAbs_Line) return false;
-    gp_Vec dir(c.Line().Direction());
-    gp_Vec to(o, c.Line().Location());
+    const auto line = straight_line(e, 1e-6 * extent);
+    if (!line) return false;
+    gp_Vec dir(line->Direction());
+    gp_Vec to(o, line->Location());
     to -= d * to.Dot(d);
     gp_Vec nrm = to - dir * to.Dot(dir);  // from the axis to the side, in the plane
     const double h = nrm.Magnitude();

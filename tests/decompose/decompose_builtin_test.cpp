@@ -83,6 +83,27 @@ TEST(HexMeshHoleCuts, BlockWithHoleIsARingOGrid) {
   EXPECT_GE(run.quality.avg_scaled_jacobian, 0.94);
 }
 
+// The same block with every face, edge and curve stored as a B-spline (BRepBuilderAPI_NurbsConvert,
+// written and read back as BREP, as some exporters give parts): its planes and cylinder are
+// recognised, its sides are straight though not lines, and it gets the same ring O-grid and mesh.
+TEST(HexMeshHoleCuts, BlockWithHoleStoredAsBSplinesIsTheSameRingOGrid) {
+  const auto& given = pipeline_run("builtin:block_hole");
+  ASSERT_FALSE(given.failure) << given.failure->what();
+  geometry::Transform bsplines;
+  bsplines.bsplines = true;
+  const std::filesystem::path path = test::temp_path("block_hole_bsplines.brep");
+  geometry::write_brep(geometry::transformed(geometry::load_solid("builtin:block_hole"), bsplines), path);
+  const app::Run run = app::run_pipeline(path.string(), app::Options(), Context());
+  std::filesystem::remove(path);
+  ASSERT_FALSE(run.failure) << run.failure->what();
+  EXPECT_EQ(run.report.at("boundary").at("recognised_faces").at("cylinders"), 1);
+  EXPECT_EQ(run.report.at("boundary").at("recognised_faces").at("planes"), 6);
+  mapped_o_grid_volumes(run, 8, 12);
+  ASSERT_TRUE(run.mesh && given.mesh);
+  EXPECT_EQ(run.mesh->mesh.hexes.size(), given.mesh->mesh.hexes.size());
+  EXPECT_NEAR(run.quality.min_scaled_jacobian, given.quality.min_scaled_jacobian, 0.01);
+}
+
 // A round plate with one centred hole has no singularity and no corner to cut towards: four
 // half-planes at right angles from the hole's axis (made once, though both caps see the
 // hole) make four ring sectors, meshed with no hex worse than 0.9.
