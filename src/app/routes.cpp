@@ -38,8 +38,16 @@ RouteResult split_and_mesh(const Run& medial, const geometry::FaceSet& cuts, con
                            const Context& ctx) {
   RouteResult out;
   const auto t_split = std::chrono::steady_clock::now();
-  decompose::Decomposition d = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
+  std::optional<decompose::Decomposition> split;
+  try {
+    // A split that fails outright (the splitter at every fuzzy value) fails this route only.
+    split = decompose::decompose_solid(medial.solid, medial.boundary, cuts, options.decompose, ctx);
+  } catch (const StageError& e) {
+    out.split_s = seconds_since(t_split);
+    return failed(e, std::move(out));
+  }
   out.split_s = seconds_since(t_split);
+  decompose::Decomposition& d = *split;
   try {
     if (!d.problem.empty()) throw StageError("decompose", d.problem);
     if (const int other = d.count(decompose::BlockKind::Other); other > 0) {

@@ -49,6 +49,21 @@ TEST(HexMeshSweepRoute, FlipPrismIsOneSweptBlockAfterTheMedialRouteFails) {
   EXPECT_GT(run.quality.avg_scaled_jacobian, qs.avg_scaled_jacobian);
 }
 
+// A split that fails outright (here: no fuzzy value to try, as when the splitter fails at each)
+// fails its route only: the L-bracket's medial and one-block routes fail with that reason, and
+// the sweep route, which uses no splitter, meshes it.
+TEST(HexMeshSweepRoute, SplitterFailureFallsBackToTheNextRoute) {
+  app::Options options;
+  options.decompose.fuzzy.clear();
+  const app::Run run = app::run_pipeline(geometry::load_solid("builtin:l_bracket"), options, Context());
+  ASSERT_FALSE(run.failure) << run.failure->what();
+  EXPECT_EQ(run.report.at("route"), "medial, then sweep");
+  ASSERT_FALSE(run.routes.empty());
+  EXPECT_EQ(run.routes.front().outcome, app::RouteOutcome::Failed);
+  EXPECT_NE(run.routes.front().reason.find("the splitter failed"), std::string::npos) << run.routes.front().reason;
+  EXPECT_EQ(run.quality.inverted, 0);
+}
+
 // Paper Fig. 15: the half-disc's two negative singularities and their separatrices cut it into
 // four quadrilateral blocks, each one layer of hexes through the thickness at the default size.
 TEST(HexMeshPaperCases, HalfDiscIsFourMappedBlocks) {
