@@ -244,8 +244,10 @@ void network_stages(Run& run, const Options& options, const Context& ctx) {
   const auto& ob = run.partition.open;
   r["partition"]["open_border"] = {{"length", ob.length / b.diagonal},
                                    {"worst", ob.worst / b.diagonal},
-                                   {"worst_surface", ob.worst_surface.value},
-                                   {"worst_at", {ob.worst_at.x(), ob.worst_at.y(), ob.worst_at.z()}}};
+                                   {"worst_surface", ob.worst_surface.value}};
+  // A place only where there is an open border (a zero in normalised coordinates is no place
+  // in the model's).
+  if (ob.length > 0) r["partition"]["open_border"]["worst_at"] = {ob.worst_at.x(), ob.worst_at.y(), ob.worst_at.z()};
   auto& crossing = r["partition"]["crossings"] = nlohmann::json::array();
   for (const auto& [a, b2] : run.partition.crossings) crossing.push_back({a.value, b2.value});
 }

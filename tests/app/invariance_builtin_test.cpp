@@ -135,6 +135,12 @@ TEST(InvarianceOutputs, FilesAreInModelUnits) {
   EXPECT_NEAR(exact.distance_to_boundary_fast(geometry::Vec3(wp[0], wp[1], wp[2])), worst.at("radius").get<double>(),
               1e-6 * model.diagonal);
 
+  // The block's partition surfaces close: no open border, so no place of one (a zero in
+  // normalised coordinates would be the normalisation's offset in the model's).
+  const auto& open = r.at("partition").at("open_border");
+  EXPECT_EQ(open.at("length").get<double>(), 0);
+  EXPECT_FALSE(open.contains("worst_at"));
+
   // Mesh nodes: inside the copy's box, on its boundary where the mesh's boundary is.
   const auto nodes = vtu_points(out / "mesh.vtu");
   ASSERT_EQ(nodes.size(), r.at("hex").at("nodes").get<size_t>());
