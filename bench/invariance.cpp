@@ -2,7 +2,8 @@
 // model, `medialhex run` on the model as given and on copies of it scaled by 1e-3 and 1e3, moved
 // by 1e4 times its diagonal, turned by 0.7 rad about (1, 2, 3), and with every face stored as a
 // B-spline (each copy written to a BREP file and read back, as a user's file would be). Prints one
-// Markdown table: per model and copy the route, blocks, hexes and min / avg scaled Jacobian.
+// Markdown table: per model and copy the route, blocks, hexes and min / avg scaled Jacobian, and
+// why the run failed, or why its first route did when a later one meshed.
 //   invariance [--copies NAME,NAME...] MODEL...   (files or builtin:NAME specs; copies: given,
 //   x1e-3, x1e3, x1024, moved, turned, bsplines; default all). With MHX_KEEP set, the copies'
 //   BREP files stay in the temporary folder, to be run or looked at.
@@ -46,10 +47,14 @@ std::string row(const std::string& model, const std::string& copy, const app::Ru
                   r.value("route", std::string("-")).c_str(), run.failure ? run.failure->what() : "no mesh");
   } else {
     const auto& h = r.at("hex");
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %d | %.4f | %.4f | |", model.c_str(), copy.c_str(),
+    // Meshed by a later route: why the first one failed.
+    const std::string why = run.routes.empty() || run.routes.front().outcome != app::RouteOutcome::Failed
+                                ? std::string()
+                                : run.routes.front().name + ": " + run.routes.front().reason.substr(0, 160);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %d | %.4f | %.4f | %s |", model.c_str(), copy.c_str(),
                   r.at("route").get<std::string>().c_str(), r.at("blocks").at("count").get<int>(),
                   h.at("count").get<int>(), h.at("min_scaled_jacobian").get<double>(),
-                  h.at("avg_scaled_jacobian").get<double>());
+                  h.at("avg_scaled_jacobian").get<double>(), why.c_str());
   }
   return line;
 }
