@@ -10,6 +10,7 @@
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
+#include <BRepLib.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_WireExplorer.hxx>
@@ -448,7 +449,14 @@ SplitResult split(const TopoDS_Shape& solid, const std::vector<std::pair<TopoDS_
       out.centroids.emplace_back();
       out.volumes.push_back(volume_of(piece, deflection, &out.centroids.back()));
       out.volume += out.volumes.back();
-      const bool bad = !BRepCheck_Analyzer(piece).IsValid();
+      bool bad = !BRepCheck_Analyzer(piece).IsValid();
+      if (bad) {
+        // The splitter leaves some edges' tolerances below their pcurves' distance from the
+        // 3D curve (up to the fuzzy value): raise them to it, the geometry as it is.
+        BRepLib::SameParameter(piece, fuzzy, Standard_True);
+        BRepLib::UpdateTolerances(piece);
+        bad = !BRepCheck_Analyzer(piece).IsValid();
+      }
       out.invalid += bad;
       out.invalid_ids.push_back(bad);
       out.solids.push_back(piece);

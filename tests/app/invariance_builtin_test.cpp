@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "app/pipeline.h"
 #include "geometry/geometry.h"
@@ -57,6 +58,29 @@ TEST_P(Invariance, PowerOfTwoUnitsGiveTheSameMesh) {
 
 INSTANTIATE_TEST_SUITE_P(Models, Invariance, ::testing::ValuesIn(test::builtin_specs()),
                          [](const auto& info) { return test::model_name(info.param); });
+
+// A part in other units, read from a file: the prisms scaled by 1024 and 1e3 and written as BREP
+// are normalised back within a power of two of their size, their last digits rounded. Their
+// partition faces, which follow the strips to 1e-3 of the diagonal, cut the solid only at the
+// looser fuzzy value, and there the splitter left some edges' tolerances below their pcurves'
+// distance from the curve (invalid regions, so the medial route failed: one block). With those
+// tolerances raised they keep the route and blocks of the model as given.
+TEST(InvarianceFiles, ScaledPrismFilesKeepTheirBlocks) {
+  for (const auto& [spec, scale] : {std::pair<std::string, double>{"builtin:long_prism", 1024},
+                                    std::pair<std::string, double>{"builtin:short_prism", 1e3}}) {
+    const auto& given = test::pipeline_run(spec);
+    ASSERT_FALSE(given.failure) << spec;
+    geometry::Transform t;
+    t.scale = scale;
+    const std::string path = copy_file(spec, t, "scaled");
+    const app::Run copy = app::run_pipeline(path, app::Options(), Context());
+    std::filesystem::remove(path);
+    ASSERT_FALSE(copy.failure) << spec << ": " << copy.failure->what();
+    EXPECT_EQ(copy.report.at("route"), given.report.at("route")) << spec;
+    EXPECT_EQ(copy.blocks.blocks.size(), given.blocks.blocks.size()) << spec;
+    EXPECT_EQ(copy.blocks.invalid_blocks, 0) << spec;
+  }
+}
 
 namespace {
 
