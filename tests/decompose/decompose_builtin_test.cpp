@@ -36,6 +36,15 @@ std::vector<double> mapped_o_grid_volumes(const app::Run& run, int hole_cuts, in
   return v;
 }
 
+/// The built-in box, its boundary model, and its bounding box grown by 1 each way (cut faces
+/// reach past the solid).
+struct BoxWithMargin {
+  geometry::Solid solid = geometry::load_solid("builtin:box");
+  geometry::BoundaryModel boundary = geometry::build_boundary_model(solid);
+  Eigen::Vector3d lo = boundary.bbox.min() - Eigen::Vector3d::Constant(1);
+  Eigen::Vector3d hi = boundary.bbox.max() + Eigen::Vector3d::Constant(1);
+};
+
 }  // namespace
 
 // The corner split on a box is its eight octants; solids it does not apply to say why.
@@ -134,10 +143,11 @@ TEST(HexMeshConcaveCuts, LBracketAndBossAreBoxes) {
 // plane (id 0) and half-way into one of its halves by another (id 1).
 TEST(Decompose, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
   using V = Eigen::Vector3d;
-  const auto solid = geometry::load_solid("builtin:box");
-  const auto boundary = geometry::build_boundary_model(solid);
+  const BoxWithMargin box;
+  const auto& solid = box.solid;
+  const auto& boundary = box.boundary;
   const auto& bb = boundary.bbox;
-  const V lo = bb.min() - V::Constant(1), hi = bb.max() + V::Constant(1);
+  const V &lo = box.lo, &hi = box.hi;
   const double x = bb.center().x(), y = bb.center().y();
   const geometry::RuledStrip through{{V(x, lo.y(), hi.z()), V(x, hi.y(), hi.z())},
                                      {V(x, lo.y(), lo.z()), V(x, hi.y(), lo.z())}, 0};
@@ -163,10 +173,11 @@ TEST(Decompose, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
 // and the four cubes match side for side.
 TEST(Decompose, CutsThatNearlyMeetGiveMatchingCubesOnlyWhenMerged) {
   using V = Eigen::Vector3d;
-  const auto solid = geometry::load_solid("builtin:box");
-  const auto boundary = geometry::build_boundary_model(solid);
+  const BoxWithMargin box;
+  const auto& solid = box.solid;
+  const auto& boundary = box.boundary;
   const auto& bb = boundary.bbox;
-  const V lo = bb.min() - V::Constant(1), hi = bb.max() + V::Constant(1);
+  const V &lo = box.lo, &hi = box.hi;
   const double x = bb.center().x(), y = bb.center().y(), shift = 5e-4 * boundary.diagonal;
   const auto strip = [&](const V& p, const V& q, int id) {
     return geometry::RuledStrip{{V(p.x(), p.y(), hi.z()), V(q.x(), q.y(), hi.z())},
