@@ -43,6 +43,12 @@ struct BoxWithMargin {
   geometry::BoundaryModel boundary = geometry::build_boundary_model(solid);
   Eigen::Vector3d lo = boundary.bbox.min() - Eigen::Vector3d::Constant(1);
   Eigen::Vector3d hi = boundary.bbox.max() + Eigen::Vector3d::Constant(1);
+
+  /// A vertical cut from (p.x, p.y) to (q.x, q.y), through the whole height and past it.
+  geometry::RuledStrip strip(const Eigen::Vector2d& p, const Eigen::Vector2d& q, int id) const {
+    using V = Eigen::Vector3d;
+    return {{V(p.x(), p.y(), hi.z()), V(q.x(), q.y(), hi.z())}, {V(p.x(), p.y(), lo.z()), V(q.x(), q.y(), lo.z())}, id};
+  }
 };
 
 }  // namespace
@@ -142,19 +148,15 @@ TEST(HexMeshConcaveCuts, LBracketAndBossAreBoxes) {
 // decomposition names the cuts (partition surfaces) they come from: a box cut through by one
 // plane (id 0) and half-way into one of its halves by another (id 1).
 TEST(Decompose, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
-  using V = Eigen::Vector3d;
+  using V = Eigen::Vector2d;
   const BoxWithMargin box;
-  const auto& solid = box.solid;
-  const auto& boundary = box.boundary;
+  const auto& [solid, boundary, lo, hi] = box;
   const auto& bb = boundary.bbox;
-  const V &lo = box.lo, &hi = box.hi;
   const double x = bb.center().x(), y = bb.center().y();
-  const geometry::RuledStrip through{{V(x, lo.y(), hi.z()), V(x, hi.y(), hi.z())},
-                                     {V(x, lo.y(), lo.z()), V(x, hi.y(), lo.z())}, 0};
   const double stop = bb.min().x() + 0.25 * bb.sizes().x();  // inside the half x < centre
-  const geometry::RuledStrip partway{{V(lo.x(), y, hi.z()), V(stop, y, hi.z())},
-                                     {V(lo.x(), y, lo.z()), V(stop, y, lo.z())}, 1};
-  const auto faces = geometry::make_ruled_faces({through, partway}, nullptr, 1e-3 * boundary.diagonal);
+  const auto faces = geometry::make_ruled_faces({box.strip(V(x, lo.y()), V(x, hi.y()), 0),      // through
+                                                 box.strip(V(lo.x(), y), V(stop, y), 1)},  // part-way
+                                                nullptr, 1e-3 * boundary.diagonal);
   ASSERT_EQ(faces.size(), 2u);
   decompose::DecomposeParams params;
   params.cut_concave = params.cut_holes = false;
@@ -172,21 +174,15 @@ TEST(Decompose, FacesLeftInsideARegionNameTheirPartitionSurfaces) {
 // meshes could not meet node to node; the split says so. At the looser value the ends merge
 // and the four cubes match side for side.
 TEST(Decompose, CutsThatNearlyMeetGiveMatchingCubesOnlyWhenMerged) {
-  using V = Eigen::Vector3d;
+  using V = Eigen::Vector2d;
   const BoxWithMargin box;
-  const auto& solid = box.solid;
-  const auto& boundary = box.boundary;
+  const auto& [solid, boundary, lo, hi] = box;
   const auto& bb = boundary.bbox;
-  const V &lo = box.lo, &hi = box.hi;
   const double x = bb.center().x(), y = bb.center().y(), shift = 5e-4 * boundary.diagonal;
-  const auto strip = [&](const V& p, const V& q, int id) {
-    return geometry::RuledStrip{{V(p.x(), p.y(), hi.z()), V(q.x(), q.y(), hi.z())},
-                                {V(p.x(), p.y(), lo.z()), V(q.x(), q.y(), lo.z())}, id};
-  };
-  const auto faces = geometry::make_ruled_faces({strip(V(x, y, 0), V(x, hi.y(), 0), 0),  // north
-                                                 strip(V(x, y, 0), V(hi.x(), y, 0), 1),  // east
-                                                 strip(V(x, lo.y(), 0), V(x, y, 0), 2),  // south
-                                                 strip(V(lo.x(), y + shift, 0), V(x, y + shift, 0), 3)},  // west
+  const auto faces = geometry::make_ruled_faces({box.strip(V(x, y), V(x, hi.y()), 0),                     // north
+                                                 box.strip(V(x, y), V(hi.x(), y), 1),                     // east
+                                                 box.strip(V(x, lo.y()), V(x, y), 2),                     // south
+                                                 box.strip(V(lo.x(), y + shift), V(x, y + shift), 3)},  // west
                                                 nullptr, 1e-3 * boundary.diagonal);
   ASSERT_EQ(faces.size(), 4u);
   decompose::DecomposeParams params;
