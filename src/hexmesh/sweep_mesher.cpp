@@ -12,12 +12,11 @@
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepClass3d_SolidClassifier.hxx>
-#include <BRepGProp.hxx>
+#include <BRepClass_FaceClassifier.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
-#include <GProp_GProps.hxx>
 #include <Poly_Triangulation.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -116,6 +115,13 @@ struct QuadMesh {
   std::vector<std::vector<std::array<std::size_t, 4>>> quads;  ///< per cell
 };
 
+/// The index of the cell that holds point p (within tol of its plane), or -1.
+int cell_holding(const std::vector<TopoDS_Face>& cells, const gp_Pnt& p, double tol) {
+  for (size_t c = 0; c < cells.size(); ++c)
+    if (BRepClass_FaceClassifier(cells[c], p, tol).State() == TopAbs_IN) return static_cast<int>(c);
+  return -1;
+}
+
 /// One all-quad mesh of the cells (which share their common edges) at size h, edges along
 /// curves turning by at most max_turn_deg.
 QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h, double max_turn_deg) {
@@ -123,12 +129,6 @@ QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h, double max_t
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
   for (const auto& c : cells) builder.Add(compound, c);
-  std::vector<gp_Pnt> centres;
-  for (const auto& c : cells) {
-    GProp_GProps g;
-    BRepGProp::SurfaceProperties(c, g);
-    centres.push_back(g.CentreOfMass());
-  }
   GmshSession session;
   QuadMesh out;
   out.quads.resize(cells.size());
@@ -162,15 +162,19 @@ QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h, double max_t
     for (size_t i = 0; i < tags.size(); ++i) out.nodes[tags[i]] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
     gmsh::vectorpair surfaces;
     gmsh::model::getEntities(surfaces, 2);
+    std::vector<char> meshed(cells.size(), 0);
     for (const auto& [dim, s] : surfaces) {
-      double x, y, z;
-      gmsh::model::occ::getCenterOfMass(2, s, x, y, z);
-      size_t cell = 0;
-      for (size_t c = 1; c < cells.size(); ++c)
-        if (centres[c].Distance(gp_Pnt(x, y, z)) < centres[cell].Distance(gp_Pnt(x, y, z))) cell = c;
       std::vector<int> types;
       std::vector<std::vector<std::size_t>> etags, enodes;
       gmsh::model::mesh::getElements(types, etags, enodes, 2, s);
+      if (types.empty() || enodes[0].size() < 4) continue;
+      // The cell is the one holding a quad's centre (cells can share their centre of mass: a
+      // ring around the rectangle it holds).
+      Vec3 centre = Vec3::Zero();
+      for (int k = 0; k < 4; ++k) centre += out.nodes.at(enodes[0][k]) / 4;
+      const int cell = cell_holding(cells, gp_Pnt(centre.x(), centre.y(), centre.z()), 1e-3 * h);
+      if (cell < 0 || meshed[cell]++)
+        throw StageError("hexmesh", "sweep: Gmsh's surface " + std::to_string(s) + " is not one of the cells");
       for (size_t k = 0; k < types.size(); ++k) {
         if (types[k] != 3)
           throw StageError("hexmesh", "sweep: Gmsh left elements other than quads on cell " + std::to_string(cell));
@@ -178,6 +182,8 @@ QuadMesh quad_mesh(const std::vector<TopoDS_Face>& cells, double h, double max_t
           out.quads[cell].push_back({enodes[k][e], enodes[k][e + 1], enodes[k][e + 2], enodes[k][e + 3]});
       }
     }
+    for (size_t c = 0; c < cells.size(); ++c)
+      if (!meshed[c]) throw StageError("hexmesh", "sweep: Gmsh gave cell " + std::to_string(c) + " no quads");
   } catch (const StageError&) {
     throw;
   } catch (...) {

@@ -74,6 +74,39 @@ TEST(Sweep, TetrahedronIsNotSweptAndSaysWhy) {
   EXPECT_NE(s.why_not.find("nor is it one sweep"), std::string::npos) << s.why_not;
 }
 
+// A plate with a centred boss: its caps make a cell under the boss and a ring around it with the
+// same centre of mass. Each of Gmsh's surfaces goes to the cell holding its quads, so the two
+// keep their own quads wherever the part lies (matched by nearest centre of mass, the tie went
+// by the last digits: far from the origin both surfaces went to one cell, and 98 faces were
+// non-conformal).
+TEST(Sweep, CellsWithOneCentreKeepTheirOwnQuads) {
+  for (const char* spec : {"builtin:disc_boss", "builtin:plate_boss"})
+    for (const double far : {0.0, 1e4}) {
+      // As the pipeline sees a user's file of it: written, read back and normalised.
+      const geometry::Solid given = geometry::load_solid(spec);
+      const auto path = test::temp_path(test::model_name(spec) + "_far.brep");
+      geometry::write_brep(geometry::moved(given, Eigen::Vector3d::UnitZ(), 0,
+                                           Eigen::Vector3d(1, -0.7, 0.4).normalized() * far *
+                                               geometry::build_boundary_model(given, {}).diagonal),
+                           path);
+      Swept s;
+      s.solid = geometry::normalised(geometry::load_solid(path.string()));
+      std::filesystem::remove(path);
+      s.boundary = geometry::build_boundary_model(s.solid, {});
+      hexmesh::HexMeshParams params;
+      params.size = s.boundary.equivalent_diagonal / 25;  // the default size
+      s.result = hexmesh::sweep_mesh(s.solid, s.boundary, params, s.why_not);
+      ASSERT_TRUE(s.result) << spec << ": " << s.why_not;
+      EXPECT_EQ(s.result->cells, 2) << spec;
+      geometry::ExactGeometry exact(s.solid, s.boundary);
+      const auto q = hexmesh::assess_quality(
+          s.result->mesh.mesh, [&](const geometry::Vec3& p) { return exact.distance_to_boundary_fast(p); },
+          0.25 * s.result->mesh.size);
+      EXPECT_EQ(q.inverted, 0) << spec << " moved by " << far;
+      EXPECT_EQ(q.nonconformal_faces, 0) << spec << " moved by " << far;
+    }
+}
+
 // Every 2.5D model (and the flip prism, one sweep) swept directly: blocks that are all swept
 // or mappable prisms, whose volumes add up to the solid's, and a conformal all-hex mesh that
 // keeps the volume and the boundary.
