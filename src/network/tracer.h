@@ -231,8 +231,9 @@ class Tracer {
 
   /// Moves the last stretch of the polyline (10 gaps long, at most half of it, and not back
   /// past a point it shares with another line: `tris` −1) towards c, each point by the gap
-  /// times how close it is to c along the line, so that it runs into c.
-  static void bend_towards(Streamline& sl, const std::vector<int>& tris, const Vec3& c);
+  /// times how close it is to c along the line, so that it runs into c. Each moved point gets
+  /// the triangle of m now under it (later walks, the smoothing's, start from there).
+  static void bend_towards(Streamline& sl, std::vector<int>& tris, const SurfaceMesh& m, const Vec3& c);
 
   /// The index of the point of `hit`'s line where the tracing piece crosses it, if it meets
   /// that line at more than 45° away from the line's ends (else it joins the line there): the

@@ -5,7 +5,7 @@
 
 namespace mhx::network::detail {
 
-void Tracer::bend_towards(Streamline& sl, const std::vector<int>& tris, const Vec3& c) {
+void Tracer::bend_towards(Streamline& sl, std::vector<int>& tris, const SurfaceMesh& m, const Vec3& c) {
   const Vec3 delta = c - sl.polyline.back();
   const double g = delta.norm();
   double total = 0;
@@ -17,6 +17,11 @@ void Tracer::bend_towards(Streamline& sl, const std::vector<int>& tris, const Ve
     if (i + 1 < sl.polyline.size()) from_end += (sl.polyline[i + 1] - sl.polyline[i]).norm();
     if (from_end >= span || (i < tris.size() && tris[i] < 0)) break;
     sl.polyline[i] += (1 - (from_end + g) / (span + g)) * delta;
+    if (i < tris.size()) {
+      const SurfacePoint on = closest_point(m, sl.polyline[i]);
+      sl.polyline[i] = on.x;
+      tris[i] = on.triangle;
+    }
   }
 }
 
@@ -67,7 +72,7 @@ Tracer::Join Tracer::try_join(int piece, const SurfaceMesh& m, SurfacePoint& p, 
         l != sl.singularity.value && gap < params_.singular_capture * travelled && sl.polyline.size() >= 2 &&
         (p.x - sl.polyline[sl.polyline.size() - 2]).normalized().dot((c - p.x) / gap) > std::cos(kPi / 4);
     if ((gap < capture && (l != sl.singularity.value || (c - start).norm() > guard || travelled > 2 * guard)) || heading) {
-      if (heading && gap >= capture) bend_towards(sl, triangles_[piece], c);
+      if (heading && gap >= capture) bend_towards(sl, triangles_[piece], m, c);
       sl.polyline.push_back(c);
       sl.radius.push_back(radius_at(m, {key.second, c}));
       triangles_[piece].push_back(key.second);

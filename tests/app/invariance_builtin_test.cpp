@@ -82,6 +82,29 @@ TEST(InvarianceFiles, ScaledPrismFilesKeepTheirBlocks) {
   }
 }
 
+// The round plate with a boss, from files scaled by 1e-3 and moved by 1e4 diagonals: the traces
+// captured by the singular points next to the boss's foot bend their last stretch towards them,
+// and those points must carry the triangles now under them, or the smoothing's walks start
+// from the old ones and throw the points up to 0.4 away (folds in the lines and the partition
+// faces: two blocks with 42 to 49 inverted hexes). Both copies keep the blocks of the model.
+TEST(InvarianceFiles, RoundPlateWithABossKeepsItsBlocksScaledAndMoved) {
+  const std::string spec = "builtin:disc_boss";
+  const auto& given = test::pipeline_run(spec);
+  ASSERT_FALSE(given.failure) << given.failure->what();
+  geometry::Transform small, far;
+  small.scale = 1e-3;
+  far.shift = Eigen::Vector3d(1, -0.7, 0.4).normalized() * 1e4 * given.boundary.diagonal;
+  for (const auto& [t, tag] : {std::pair{small, "small"}, std::pair{far, "far"}}) {
+    const std::string path = copy_file(spec, t, tag);
+    const app::Run copy = app::run_pipeline(path, app::Options(), Context());
+    std::filesystem::remove(path);
+    ASSERT_FALSE(copy.failure) << tag << ": " << copy.failure->what();
+    EXPECT_EQ(copy.report.at("route"), given.report.at("route")) << tag;
+    EXPECT_EQ(copy.blocks.blocks.size(), given.blocks.blocks.size()) << tag;
+    EXPECT_EQ(copy.quality.inverted, 0) << tag;
+  }
+}
+
 namespace {
 
 /// The points of a VTK XML file medialhex wrote (ASCII, one point per line).
