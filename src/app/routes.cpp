@@ -1,7 +1,9 @@
 #include "app/routes.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -105,7 +107,7 @@ RouteResult medial_split(const RouteInput& in, const Options& options, const Con
 }
 
 /// The solid as one block, uncut (a twisted or tapered sweep, a warped box): it applies when the
-/// solid is one mappable or swept region, and fails when its mesh has inverted or non-conformal hexes.
+/// solid is one mappable or swept region.
 RouteResult one_block(const RouteInput& in, const Options& options, const Context& ctx) {
   Options uncut = options;
   uncut.decompose.cut_concave = false;
@@ -119,19 +121,13 @@ RouteResult one_block(const RouteInput& in, const Options& options, const Contex
     }
     return out;
   }
-  const auto& q = out.mesh->quality;
   if (out.mesh->blocks.blocks.size() != 1) {
     out.reason = "the uncut solid is " + std::to_string(out.mesh->blocks.blocks.size()) + " regions";
     out.outcome = RouteOutcome::NotApplicable;
-  } else if (q.inverted > 0 || q.nonconformal_faces > 0) {
-    const StageError bad("hexmesh", std::to_string(q.inverted) + " inverted hexes and " +
-                                        std::to_string(q.nonconformal_faces) + " non-conformal faces");
-    out = failed(bad, std::move(out));
-  } else {
-    out.mesh->details = {{"kind", decompose::to_string(out.mesh->blocks.blocks[0].kind)}};
+    out.mesh.reset();
     return out;
   }
-  out.mesh.reset();
+  out.mesh->details = {{"kind", decompose::to_string(out.mesh->blocks.blocks[0].kind)}};
   return out;
 }
 
@@ -188,6 +184,32 @@ std::vector<Route> stage7_routes(bool medial_route, const Options& options) {
   routes.push_back({"sweep", "sweep", "why_not", true, sweep});
   if (options.corner_fallback) routes.push_back({"corner blocks", "corners", "failed", false, corner_blocks});
   return routes;
+}
+
+std::string invalid_mesh_reason(const hexmesh::HexMesh& mesh, const hexmesh::MeshQuality& q) {
+  if (q.inverted == 0 && q.nonconformal_faces == 0) return {};
+  std::set<int> bad;
+  for (size_t e = 0; e < mesh.hexes.size(); ++e) {
+    std::array<geometry::Vec3, 8> x;
+    for (int j = 0; j < 8; ++j) x[j] = mesh.nodes[mesh.hexes[e][j]];
+    if (hexmesh::scaled_jacobian(x) <= 0) bad.insert(mesh.block[e].value);
+  }
+  std::string which;
+  for (int b : bad) which += (which.empty() ? "" : ", ") + std::to_string(b);
+  return std::to_string(q.inverted) + " inverted hexes" + (which.empty() ? "" : " (blocks " + which + ")") + " and " +
+         std::to_string(q.nonconformal_faces) + " non-conformal faces";
+}
+
+void reject_invalid_mesh(RouteResult& result) {
+  if (!result.mesh) return;
+  const std::string why = invalid_mesh_reason(result.mesh->mesh.mesh, result.mesh->quality);
+  if (why.empty()) return;
+  const StageError e("hexmesh", why);
+  result.outcome = RouteOutcome::Failed;
+  result.reason = e.what();
+  result.error = e;
+  result.rejected = std::move(result.mesh);
+  result.mesh.reset();
 }
 
 bool better(const hexmesh::MeshQuality& a, const hexmesh::MeshQuality& b) {

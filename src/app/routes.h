@@ -35,6 +35,9 @@ struct RouteResult {
   std::string reason;               ///< why there is no mesh, as the report says it
   std::optional<StageError> error;  ///< the failure (outcome Failed), with its stage
   std::optional<RouteMesh> mesh;
+  /// A mesh with inverted hexes or non-conformal faces: no mesh, the route's failure (kept to be
+  /// looked at when no route meshes).
+  std::optional<RouteMesh> rejected;
   /// The regions of a split that gave no blocks, to be looked at (the first route's are written).
   std::optional<decompose::Decomposition> regions;
   double split_s = 0;               ///< wall time cutting and classifying regions
@@ -57,6 +60,14 @@ struct Route {
 /// \brief The routes `run` tries, in order: the first (the medial split, or the axis O-grid
 /// when `medial_route` is false), then the fallbacks the options allow.
 std::vector<Route> stage7_routes(bool medial_route, const Options& options);
+
+/// \brief Why a mesh is not one: its inverted hexes (naming their blocks) and non-conformal
+/// faces; empty when it has neither.
+std::string invalid_mesh_reason(const hexmesh::HexMesh& mesh, const hexmesh::MeshQuality& q);
+
+/// \brief A route's mesh that invalid_mesh_reason rejects becomes its failure (stage "hexmesh"),
+/// the mesh moved to `rejected`, so that the next route is tried.
+void reject_invalid_mesh(RouteResult& result);
 
 /// \brief Whether mesh quality a beats b: a better worst hex (by more than 0.01), else a better mean.
 bool better(const hexmesh::MeshQuality& a, const hexmesh::MeshQuality& b);

@@ -1,7 +1,5 @@
 // Stage 7: the routes tried in order (app/routes.h), the kept mesh's report and checks.
-#include <array>
 #include <chrono>
-#include <set>
 
 #include "app/pipeline.h"
 #include "app/routes.h"
@@ -78,6 +76,7 @@ void run_routes(Run& run, const RouteInput& in, const Options& options, const Co
     ctx.report(route.name, 0);
     const auto start = std::chrono::steady_clock::now();
     RouteResult& res = results[i] = attempt(route, in, options, ctx);
+    reject_invalid_mesh(res);
     attempt_of[i] = static_cast<int>(run.routes.size());
     run.routes.push_back({route.name, res.outcome, res.reason,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
@@ -101,7 +100,9 @@ void run_routes(Run& run, const RouteInput& in, const Options& options, const Co
   nlohmann::json& r = run.report;
   r["time"]["decompose_s"] = split_s;
   if (mesh_s > 0) r["time"]["hexmesh_s"] = mesh_s;
-  RouteMesh* kept = chosen >= 0 ? &*results[chosen].mesh : nullptr;
+  // No route meshed: the first route's rejected mesh, if any, is kept to be looked at (and its
+  // checks fail in report_mesh).
+  RouteMesh* kept = chosen >= 0 ? &*results[chosen].mesh : results.front().rejected ? &*results.front().rejected : nullptr;
   report_routes(routes, results, attempt_of, chosen, outranked, kept, r);
   if (!kept) {
     if (results.front().regions) run.blocks = std::move(*results.front().regions);
@@ -161,19 +162,7 @@ void report_mesh(const Run& run, nlohmann::json& r) {
               {"boundary_quads", q.boundary_quads},
               {"nonconformal_faces", q.nonconformal_faces},
               {"groups", groups_report(run.groups, run.mesh->mesh)}};
-  if (q.inverted == 0 && q.nonconformal_faces == 0) return;
-  std::set<int> bad;
-  const auto& m = run.mesh->mesh;
-  for (size_t e = 0; e < m.hexes.size(); ++e) {
-    std::array<geometry::Vec3, 8> x;
-    for (int j = 0; j < 8; ++j) x[j] = m.nodes[m.hexes[e][j]];
-    if (hexmesh::scaled_jacobian(x) <= 0) bad.insert(m.block[e].value);
-  }
-  std::string which;
-  for (int blk : bad) which += (which.empty() ? "" : ", ") + std::to_string(blk);
-  throw StageError("hexmesh", std::to_string(q.inverted) + " inverted hexes" +
-                                  (which.empty() ? "" : " (blocks " + which + ")") + " and " +
-                                  std::to_string(q.nonconformal_faces) + " non-conformal faces");
+  if (const std::string why = invalid_mesh_reason(run.mesh->mesh, q); !why.empty()) throw StageError("hexmesh", why);
 }
 
 nlohmann::json routes_report(const std::vector<RouteAttempt>& routes) {

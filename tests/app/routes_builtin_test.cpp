@@ -10,6 +10,7 @@
 #include <numbers>
 #include <set>
 
+#include "app/routes.h"
 #include "core/error.h"
 #include "decompose/corner_cuts.h"
 #include "geometry/geometry.h"
@@ -62,6 +63,42 @@ TEST(HexMeshSweepRoute, SplitterFailureFallsBackToTheNextRoute) {
   EXPECT_EQ(run.routes.front().outcome, app::RouteOutcome::Failed);
   EXPECT_NE(run.routes.front().reason.find("the splitter failed"), std::string::npos) << run.routes.front().reason;
   EXPECT_EQ(run.quality.inverted, 0);
+}
+
+// A route's mesh with an inverted hex is no mesh: the route fails with the reason the checks
+// give (naming the hex's block), its mesh is kept aside, and the next route is tried; a mesh
+// without one is left as it is.
+TEST(Stage7Routes, AMeshWithAnInvertedHexIsTheRoutesFailure) {
+  auto two_hexes = [](bool invert_second) {
+    app::RouteResult r;
+    r.outcome = app::RouteOutcome::Meshed;
+    r.mesh.emplace();
+    hexmesh::HexMesh& m = r.mesh->mesh.mesh;
+    for (int k = 0; k < 12; ++k) m.nodes.emplace_back(k % 2, (k / 2) % 2, k / 4);  // a column of two cubes
+    m.hexes = {{0, 1, 3, 2, 4, 5, 7, 6}, {4, 5, 7, 6, 8, 9, 11, 10}};
+    if (invert_second) std::swap(m.hexes[1][1], m.hexes[1][3]);  // the same corners, turned inside out
+    m.block = {BlockId(0), BlockId(3)};
+    r.mesh->quality = hexmesh::assess_quality(m, [](const geometry::Vec3&) { return 0.0; }, 0.1);
+    return r;
+  };
+  app::RouteResult good = two_hexes(false);
+  ASSERT_EQ(good.mesh->quality.inverted, 0);
+  app::reject_invalid_mesh(good);
+  EXPECT_EQ(good.outcome, app::RouteOutcome::Meshed);
+  EXPECT_TRUE(good.mesh.has_value());
+  EXPECT_TRUE(good.reason.empty());
+
+  app::RouteResult bad = two_hexes(true);
+  ASSERT_EQ(bad.mesh->quality.inverted, 1);
+  app::reject_invalid_mesh(bad);
+  EXPECT_EQ(bad.outcome, app::RouteOutcome::Failed);
+  EXPECT_FALSE(bad.mesh.has_value());
+  ASSERT_TRUE(bad.rejected.has_value());
+  EXPECT_EQ(bad.rejected->mesh.mesh.hexes.size(), 2u);
+  ASSERT_TRUE(bad.error.has_value());
+  EXPECT_EQ(bad.error->stage, "hexmesh");
+  EXPECT_EQ(bad.reason, "hexmesh: 1 inverted hexes (blocks 3) and " +
+                            std::to_string(bad.rejected->quality.nonconformal_faces) + " non-conformal faces");
 }
 
 // Paper Fig. 15: the half-disc's two negative singularities and their separatrices cut it into
