@@ -9,7 +9,7 @@ SANITIZE_LABELS ?= unit|model
 # model.invariance repeats model.pipeline's runs on moved copies: nothing new for the sanitizers.
 SANITIZE_EXCLUDE ?= model.invariance
 
-.PHONY: all deps configure build demo test sanitize bench compare clean
+.PHONY: all deps configure build demo test sanitize bench compare hexme clean
 
 all: build
 
@@ -45,6 +45,12 @@ bench: configure
 compare: configure
 	cmake --build $(BUILD) --target compare_gmsh -j $(JOBS)
 	python3 scripts/benchmarks.py --compare $(BUILD)
+
+# Runs every HexMe model in models/hexme (a time limit each) and the copies of each meshed one,
+# and writes docs/coverage.md (generated: never edit it by hand).
+HEXME_TIMEOUT ?= 300
+hexme: build
+	python3 scripts/hexme.py $(BUILD) --timeout $(HEXME_TIMEOUT)
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) out
