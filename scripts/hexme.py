@@ -73,7 +73,6 @@ def run_model(binary: Path, model: Path, timeout: float) -> dict:
         row["seconds"] = time.monotonic() - start
         report_file = out / "report.json"
         report = json.loads(report_file.read_text()) if report_file.exists() else {}
-    row["exit"] = p.returncode
     row["route"] = report.get("route", "")
     row["blocks"] = report.get("blocks", {}).get("count", "")
     h = report.get("hex")
@@ -93,9 +92,9 @@ def invariance(binary: Path, model: Path, timeout: float) -> str:
     except subprocess.TimeoutExpired:
         return f"over {timeout:g} s"
     rows = [line.split("|")[1:-1] for line in p.stdout.splitlines() if line.startswith("|")][2:]
-    seen = {(r[2].strip(), r[3].strip(), r[4].strip()) for r in rows}
     if p.returncode != 0 or not rows:
         return "not run"
+    seen = {(r[2].strip(), r[3].strip(), r[4].strip()) for r in rows}
     if len(seen) == 1:
         return "yes"
     hexes = sorted({int(r[4]) for r in rows if r[4].strip()})
