@@ -1,3 +1,5 @@
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -14,6 +16,13 @@ namespace mhx::app {
 
 namespace {
 
+/// The process's peak resident memory so far, in MiB (Linux reports ru_maxrss in KiB).
+double peak_rss_mb() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
 /// Writes the files (`write(dir)`) and report.json into `outdir`, whole or not at all: an
 /// interrupt while writing leaves nothing (the temporary folder goes, then the signal acts).
 template <class Write>
@@ -23,7 +32,9 @@ void write_output(const std::string& outdir, const nlohmann::json& report, const
     io::OutputDir out(outdir);
     ctx.report("write", 0);
     write(out.file(""));
-    std::ofstream(out.file("report.json")) << report.dump(2) << "\n";
+    nlohmann::json full = report;
+    full["time"]["peak_rss_mb"] = peak_rss_mb();
+    std::ofstream(out.file("report.json")) << full.dump(2) << "\n";
     if (held.pending()) return;
     out.commit();
   } catch (const std::runtime_error& e) {

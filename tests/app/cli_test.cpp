@@ -97,6 +97,10 @@ TEST(Cli, MedialWritesFilesAndReportKeys) {
   for (const char* k : {"surfaces", "edges", "vertices", "points", "max_radius_error"})
     EXPECT_TRUE(rep["medial"].contains(k)) << k;
   EXPECT_TRUE(rep["time"].contains("medial_s"));
+  // The peak memory of a run that loaded OpenCASCADE and CGAL: more than a few MiB, less than
+  // the machine.
+  EXPECT_GT(rep["time"].value("peak_rss_mb", 0.0), 5.0);
+  EXPECT_LT(rep["time"].value("peak_rss_mb", 0.0), 1e5);
   EXPECT_EQ(rep["medial"]["surfaces"], 13);
   EXPECT_EQ(rep["boundary"]["faces"], 6);
   // The VTU files are well-formed enough to carry their declared sizes.
