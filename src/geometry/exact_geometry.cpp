@@ -11,6 +11,7 @@
 #include <ElCLib.hxx>
 #include <Extrema_ExtPElC.hxx>
 #include <Extrema_ExtPElS.hxx>
+#include <Extrema_GenLocateExtPS.hxx>
 #include <Extrema_POnCurv.hxx>
 #include <Extrema_POnSurf.hxx>
 #include <Precision.hxx>
@@ -227,6 +228,9 @@ struct FaceQuery {
   double u_period = 0, v_period = 0;
   std::unique_ptr<Extrema_ExtPElS> elementary;  ///< the closed-form extrema, without the adaptor
   std::unique_ptr<GeomAPI_ProjectPointOnSurf> projector;
+  std::unique_ptr<GeomAPI_ProjectPointOnSurf> nearest;   ///< free-form faces: the global minimum only
+  std::unique_ptr<GeomAdaptor_Surface> adaptor;          ///< free-form faces: for `local`
+  std::unique_ptr<Extrema_GenLocateExtPS> local;         ///< free-form faces: Newton from a guess
   std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
   std::unique_ptr<BRepGProp_Face> normals;  ///< outward normals (face orientation applied)
   gp_Dir plane_normal;                      ///< outward normal, planes only
@@ -413,7 +417,21 @@ ExactGeometry::ExactGeometry(const Solid& solid, const BoundaryModel& model, con
       q.u_periodic = adaptor.IsUPeriodic(), q.v_periodic = adaptor.IsVPeriodic();  // as GeomAPI's adaptor sees it
       if (q.u_periodic) q.u_period = adaptor.UPeriod();
       if (q.v_periodic) q.v_period = adaptor.VPeriod();
+      // Only a surface OpenCASCADE projects by its sample grid gets the local and the
+      // nearest-first searches: revolved and extruded surfaces have their own extrema.
+      const GeomAbs_SurfaceType real = adaptor.GetType();
+      const bool grid = real == GeomAbs_BSplineSurface || real == GeomAbs_BezierSurface ||
+                        real == GeomAbs_OffsetSurface || real == GeomAbs_OtherSurface;
       if (q.analytic != Analytic::None) q.elementary = std::make_unique<Extrema_ExtPElS>();
+      else if (grid) {
+        q.adaptor = std::make_unique<GeomAdaptor_Surface>(q.surface, u0 - du, u1 + du, v0 - dv, v1 + dv);
+        q.local = std::make_unique<Extrema_GenLocateExtPS>(*q.adaptor);
+        if (options_.nearest_first) {
+          q.nearest = std::make_unique<GeomAPI_ProjectPointOnSurf>();
+          q.nearest->Init(q.surface, u0 - du, u1 + du, v0 - dv, v1 + dv, Extrema_ExtAlgo_Tree);
+          q.nearest->SetExtremaFlag(Extrema_ExtFlag_MIN);
+        }
+      }
     }
     q.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(q.face, 1e-9);
     q.normals = std::make_unique<BRepGProp_Face>(q.face);
@@ -499,7 +517,40 @@ int analytic_extrema(const FaceQuery& q, const gp_Pnt& p, std::array<SurfaceExtr
   return n;
 }
 
+/// The foot of query p at (u, v) on face q, at distance d; nullopt when (u, v) is outside the
+/// trimmed face.
+std::optional<Foot> foot_on_face(const FaceQuery& q, const Vec3& p, double u, double v, double d) {
+  if (q.outside(u, v)) return std::nullopt;
+  const Vec3 xv = vec(q.surface->Value(u, v));
+  // Only a foot whose outward normal points away from p is a touching point from inside.
+  gp_Vec n(q.plane_normal);
+  if (!q.plane) {
+    gp_Pnt tmp;
+    q.normals->Normal(u, v, tmp, n);
+  }
+  const bool behind = d > 0 && n.Magnitude() > 0 && (p - xv).dot(Vec3(n.X(), n.Y(), n.Z())) > 0;
+  return Foot{xv, d, behind, Eigen::Vector2d(u, v)};
+}
+
 }  // namespace
+
+std::optional<Foot> ExactGeometry::project_to_face_from(FaceId f, const Vec3& p, const Eigen::Vector2d& uv) const {
+  const FaceQuery& q = impl_->faces[f.index()];
+  if (!q.local) return project_to_face(f, p);
+  // Newton on the critical points; one farther than the start is no minimum near it (Newton
+  // can leave for a maximum), and the caller then searches globally.
+  const gp_Pnt gp = pnt(p);
+  q.local->Perform(gp, uv.x(), uv.y(), Standard_False);
+  if (!q.local->IsDone() || q.local->SquareDistance() > gp.SquareDistance(q.surface->Value(uv.x(), uv.y())))
+    return std::nullopt;
+  double u, v;
+  q.local->Point().Parameter(u, v);
+  const auto& [ulo, uhi, vlo, vhi] = q.bounds;
+  if (!(u >= ulo && u <= uhi && v >= vlo && v <= vhi)) return std::nullopt;
+  return foot_on_face(q, p, u, v, std::sqrt(q.local->SquareDistance()));
+}
+
+bool ExactGeometry::has_local_search(FaceId f) const { return impl_->faces[f.index()].local != nullptr; }
 
 std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) const {
   const FaceQuery& q = impl_->faces[f.index()];
@@ -507,16 +558,7 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
   std::optional<Foot> best;
   auto consider = [&](double u, double v, double d) {
     if (best && best->distance <= d) return;  // cheap test first: classification is the cost
-    if (q.outside(u, v)) return;
-    const Vec3 xv = vec(q.surface->Value(u, v));
-    // Only a foot whose outward normal points away from p is a touching point from inside.
-    gp_Vec n(q.plane_normal);
-    if (!q.plane) {
-      gp_Pnt tmp;
-      q.normals->Normal(u, v, tmp, n);
-    }
-    const bool behind = d > 0 && n.Magnitude() > 0 && (p - xv).dot(Vec3(n.X(), n.Y(), n.Z())) > 0;
-    best = Foot{xv, d, behind};
+    if (auto foot = foot_on_face(q, p, u, v, d)) best = foot;
   };
   if (q.plane) {
     double u, v;
@@ -533,6 +575,16 @@ std::optional<Foot> ExactGeometry::project_to_face(FaceId f, const Vec3& p) cons
       for (int j = k; j > 0 && order[j] < order[j - 1]; --j) std::swap(order[j], order[j - 1]);
     for (int k = 0; k < n; ++k) consider(ext[order[k].second].u, ext[order[k].second].v, order[k].first);
   } else {
+    // The minimum over the face's parameter box, from the nearest point of the sample grid: where
+    // it lies inside the face no other critical point inside it is nearer.
+    if (q.nearest) {
+      q.nearest->Perform(gp);
+      if (q.nearest->NbPoints() > 0) {
+        double u, v;
+        q.nearest->LowerDistanceParameters(u, v);
+        if (auto foot = foot_on_face(q, p, u, v, q.nearest->LowerDistance())) return foot;
+      }
+    }
     q.projector->Perform(gp);
     std::vector<std::pair<double, int>> order;  // nearest extrema first
     for (int k = 1; k <= q.projector->NbPoints(); ++k) order.emplace_back(q.projector->Distance(k), k);

@@ -118,6 +118,7 @@ struct Foot {
   Vec3 point;            ///< the closest point
   double distance;       ///< |query - point|
   bool behind = false;   ///< the query is on the outer side of the face there (outside the solid)
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  ///< a face foot's surface parameters
 };
 
 struct ExactGeometryImpl;
@@ -132,6 +133,10 @@ struct ExactGeometryOptions {
   /// sequences: the same answers to the last bit, a 1.2-1.5x faster medial stage on curved
   /// parts. Off: GeomAPI for all (the reference in tests).
   bool analytic_projections = true;
+  /// Project onto a free-form face from the nearest point of its sample grid first (OCCT's tree
+  /// of the grid, then Newton), and look at every extremum only where that foot is outside the
+  /// face. Off: every extremum for every query (the reference in tests).
+  bool nearest_first = true;
 };
 
 /// \brief Exact closest-point queries on the CAD geometry of a solid.
@@ -151,6 +156,14 @@ class ExactGeometry {
   /// point inside the solid whose true closest point on f is on f's border, some other entity
   /// is at least as close.
   std::optional<Foot> project_to_face(FaceId f, const Vec3& p) const;
+  /// The critical point of the distance to face f's surface that Newton's method reaches from
+  /// the surface parameters `uv` (a nearby query's foot), if it lies inside the trimmed face: a
+  /// local search, for a sequence of nearby queries. Not necessarily the nearest one, so nullopt
+  /// only says that this search found none. Planes and elementary surfaces: project_to_face.
+  std::optional<Foot> project_to_face_from(FaceId f, const Vec3& p, const Eigen::Vector2d& uv) const;
+  /// Whether project_to_face_from searches locally on face f (a free-form face), rather than
+  /// calling project_to_face.
+  bool has_local_search(FaceId f) const;
   /// Nearest point of edge e strictly between its ends (nullopt if the foot is at/over an end).
   std::optional<Foot> project_to_edge(EdgeId e, const Vec3& p) const;
   /// Outward unit normal of face f at (the projection of) point p on it.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -20,15 +21,19 @@ struct Nearest {
   Vec3 foot = Vec3::Zero();
   bool interior = false;
   bool behind = false;
+  std::optional<Contact> contact;  ///< the interior foot, if any (a start for the next query)
 };
 
-Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
+/// With `near` (the contact at a nearby point) the interior foot comes from a local search
+/// from it (Refiner::contact_from), else from the global one.
+Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c, const Contact* near = nullptr) {
   const auto& model = refiner.model();
   const Generator& gen = refiner.generators().generators[g];
   Nearest n;
-  if (const auto ct = refiner.contact(g, c)) n = {ct->distance, ct->foot, true, ct->behind};
+  n.contact = near ? refiner.contact_from(g, c, *near) : refiner.contact(g, c);
+  if (n.contact) n.d = n.contact->distance, n.foot = n.contact->foot, n.interior = true, n.behind = n.contact->behind;
   auto consider_point = [&](const Vec3& p) {
-    if ((c - p).norm() < n.d) n = {(c - p).norm(), p, false, false};
+    if ((c - p).norm() < n.d) n.d = (c - p).norm(), n.foot = p, n.interior = false, n.behind = false;
   };
   auto consider_ends = [&](const geometry::BoundaryEdge& be) {
     for (VertexId v : be.vertices) consider_point(model.vertices[v.index()].point);
@@ -51,7 +56,7 @@ Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
       const double margin = 0.05 * be.length + 1e-9 * model.diagonal;
       if ((c - c.cwiseMax(box.min()).cwiseMin(box.max())).norm() > n.d + margin) continue;
       if (const auto foot = refiner.exact().project_to_edge(e, c); foot && foot->distance < n.d)
-        n = {foot->distance, foot->point, false, false};
+        n.d = foot->distance, n.foot = foot->point, n.interior = false, n.behind = false;
       consider_ends(be);
     }
   return n;
@@ -64,39 +69,60 @@ Nearest nearest_closed(const Refiner& refiner, int g, const Vec3& c) {
 /// seen from behind a face, is no contact of G (nullopt); so is one beyond `limit`.
 /// Plain Newton steps on the interior feet alone overshoot on a circular arc or a cylinder and
 /// lose the contact, leaving holes in sheets' footprints.
+/// On a free-form face the global projection is the cost: the bracket is found with it, the
+/// Newton steps search locally from the previous foot, and the root's foot is checked by a
+/// global projection; where the two differ (the nearest foot jumped) the steps are redone
+/// with global projections.
 std::optional<double> grow_bracketed(const Refiner& refiner, int g, const Vec3& q, const Vec3& m, double r0,
                                      double limit, Vec3* foot) {
   struct Eval {
     double f = 0, df = -1;
     Nearest n;
   };
-  auto eval = [&](double r) {
+  auto eval = [&](double r, const Eval* near) {
     const Vec3 c = q + r * m;
     Eval e;
-    e.n = nearest_closed(refiner, g, c);
+    e.n = nearest_closed(refiner, g, c, near && near->n.contact ? &*near->n.contact : nullptr);
     e.f = e.n.d - r;
     e.df = e.n.d > 0 ? -(e.n.foot - c).dot(m) / e.n.d - 1 : -1;
     return e;
   };
   const double diag = refiner.model().diagonal;
   double lo = 0, hi = std::isfinite(limit) ? limit : (r0 > 0 ? r0 : 0.25 * diag);
-  Eval at_hi = eval(hi);
+  Eval at_hi = eval(hi, nullptr);
   while (at_hi.f > 0) {  // f(lo) > 0 until a hi with f(hi) ≤ 0 is found
     if (std::isfinite(limit)) return std::nullopt;
     lo = hi;
     hi *= 2;
     if (hi > 4 * diag) return std::nullopt;
-    at_hi = eval(hi);
+    at_hi = eval(hi, nullptr);
   }
   // Start inside the bracket from r0 when it is there (a neighbour's radius is a good guess).
-  double r = r0 > lo && r0 < hi ? r0 : hi;
-  Eval e = r == hi ? at_hi : eval(r);
-  for (int it = 0; it < 100; ++it) {
-    if (std::abs(e.f) < 1e-14 * std::max(1.0, r) + 1e-15 || hi - lo < 1e-15 * std::max(1.0, hi)) break;
-    (e.f > 0 ? lo : hi) = r;
-    const double newton = std::abs(e.df) > 1e-12 ? r - e.f / e.df : -1;
-    r = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
-    e = eval(r);
+  const double start = r0 > lo && r0 < hi ? r0 : hi;
+  auto newton = [&](bool local, double lo, double hi, double& r) {
+    r = start;
+    Eval e = r == hi ? at_hi : eval(r, local ? &at_hi : nullptr);
+    for (int it = 0; it < 100; ++it) {
+      if (std::abs(e.f) < 1e-14 * std::max(1.0, r) + 1e-15 || hi - lo < 1e-15 * std::max(1.0, hi)) break;
+      (e.f > 0 ? lo : hi) = r;
+      const double step = std::abs(e.df) > 1e-12 ? r - e.f / e.df : -1;
+      r = step > lo && step < hi ? step : 0.5 * (lo + hi);
+      const Eval prev = e;
+      e = eval(r, local ? &prev : nullptr);
+    }
+    return e;
+  };
+  const Generator& gen = refiner.generators().generators[g];
+  bool free_form = false;
+  if (gen.kind == EntityKind::Face)
+    for (int f : gen.members) free_form = free_form || refiner.exact().has_local_search(FaceId(f));
+  double r = start;
+  Eval e = newton(free_form, lo, hi, r);
+  if (free_form) {
+    const Eval check = eval(r, nullptr);
+    const bool same = check.n.interior == e.n.interior && check.n.behind == e.n.behind &&
+                      std::abs(check.n.d - e.n.d) <= 1e-12 * diag && (check.n.foot - e.n.foot).norm() <= 1e-9 * diag;
+    e = same ? check : newton(false, lo, hi, r);
   }
   if (!e.n.interior || e.n.behind || std::abs(e.f) > 1e-9 * diag) return std::nullopt;
   if (foot) *foot = e.n.foot;

@@ -45,6 +45,7 @@ struct Contact {
   Vec3 foot = Vec3::Zero();
   double distance = 0;
   bool behind = false;   ///< the point is on the outer side of this face: outside the solid
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  ///< a face contact's surface parameters
 };
 
 /// A ball centre moved onto the exact medial object.
@@ -66,6 +67,10 @@ class Refiner {
           double tolerance);
   /// Closest contact of point c with generator g from inside (nullopt if none).
   std::optional<Contact> contact(int g, const Vec3& c) const;
+  /// The same from `near`, a contact of g at a nearby point: on near's face by a local search
+  /// from its foot (ExactGeometry::project_to_face_from), where that finds one; else contact().
+  /// Not always the closest: callers check their answer with contact().
+  std::optional<Contact> contact_from(int g, const Vec3& c, const Contact& near) const;
   /// Moves c onto the points equidistant from `start` generators (adding any generator found
   /// closer on the way) and returns the ball with all its contacts.
   Refined refine(const Vec3& c, std::vector<int> start) const;

@@ -21,7 +21,7 @@ std::optional<Contact> Refiner::contact(int g, const Vec3& c) const {
       for (int f : gen.members) {
         const auto foot = exact_.project_to_face(FaceId(f), c);
         if (foot && (!best || foot->distance < best->distance))
-          best = Contact{g, EntityRef::face(FaceId(f)), foot->point, foot->distance, foot->behind};
+          best = Contact{g, EntityRef::face(FaceId(f)), foot->point, foot->distance, foot->behind, foot->uv};
       }
       break;
     case EntityKind::Edge: {
@@ -36,6 +36,15 @@ std::optional<Contact> Refiner::contact(int g, const Vec3& c) const {
     }
   }
   return best;
+}
+
+std::optional<Contact> Refiner::contact_from(int g, const Vec3& c, const Contact& near) const {
+  if (near.generator != g || near.entity.kind != EntityKind::Face) return contact(g, c);
+  const FaceId f(near.entity.index);
+  if (!exact_.has_local_search(f)) return contact(g, c);  // closed forms: cheap, and every member face
+  if (const auto foot = exact_.project_to_face_from(f, c, near.uv))
+    return Contact{g, near.entity, foot->point, foot->distance, foot->behind, foot->uv};
+  return contact(g, c);
 }
 
 int constraint_rank(const std::vector<Vec3>& dirs) {
@@ -124,17 +133,35 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
   const int ngen = static_cast<int>(gens_.generators.size());
   const double diag = model_.diagonal;
 
-  // Contacts of c with every generator of `set`; false if c is outside the solid.
+  // Contacts of x with every generator of `set`; false if x is outside the solid. With `near`
+  // (the contacts at a nearby point, one per generator of `set`), by local searches from them.
   std::vector<Contact> contacts;
-  auto evaluate = [&](const Vec3& x, std::vector<Contact>& cts) {
-    cts.clear();
-    for (int g : set)
-      if (auto ct = contact(g, x)) {
+  auto evaluate = [&](const Vec3& x, std::vector<Contact>& cts, const std::vector<Contact>* near = nullptr) {
+    std::vector<Contact> out;
+    for (size_t k = 0; k < set.size(); ++k) {
+      const int g = set[k];
+      const bool has_near = near && near->size() == set.size() && (*near)[k].generator == g;
+      if (auto ct = has_near ? contact_from(g, x, (*near)[k]) : contact(g, x)) {
         if (ct->behind) return false;
-        cts.push_back(*ct);
+        out.push_back(*ct);
       }
+    }
+    cts = std::move(out);
     return true;
   };
+  // Whether two contact lists name the same feet (to within a share of the tolerance).
+  auto same_contacts = [&](const std::vector<Contact>& a, const std::vector<Contact>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t k = 0; k < a.size(); ++k)
+      if (a[k].generator != b[k].generator || !(a[k].entity == b[k].entity) ||
+          std::abs(a[k].distance - b[k].distance) > 1e-3 * tol_ || (a[k].foot - b[k].foot).norm() > tol_)
+        return false;
+    return true;
+  };
+  // The Gauss–Newton steps search locally from the previous feet (a global projection onto a
+  // free-form face is the cost); the contacts are then checked globally, and where a foot
+  // jumped the steps are redone with global projections.
+  bool local = true;
   // The generator nearest to c that is not among `cts` (-1 if none).
   auto nearest_other = [&](const std::vector<Contact>& cts, double bound) {
     int best = -1;
@@ -185,7 +212,7 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
       std::vector<Contact> trial;
       bool accepted = false;
       for (int half = 0; half < 6 && !accepted; ++half, step *= 0.5)
-        accepted = evaluate(c + step, trial) && trial.size() == set.size();
+        accepted = evaluate(c + step, trial, local ? &contacts : nullptr) && trial.size() == set.size();
       if (!accepted) break;  // leave it to the set update below
       c += 2 * step;         // undo the last halving of the loop
       contacts = std::move(trial);
@@ -204,7 +231,12 @@ Refined Refiner::refine(const Vec3& c0, std::vector<int> set) const {
       set.insert(std::upper_bound(set.begin(), set.end(), g), g);
       if (ct->distance < r - tol_) moved = true;
     }
+    const std::vector<Contact> stepped = contacts;
     if (!evaluate(c, contacts)) return out;
+    if (local && !moved && !same_contacts(stepped, contacts)) {
+      local = false;
+      continue;
+    }
     if (!moved) break;
     if (outer == 7) return out;
   }

@@ -255,7 +255,7 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
     const Solid s = load_solid(input);
     const BoundaryModel m = build_boundary_model(s);
     ExactGeometry fast(s, m, ExactGeometryOptions{.analytic_projections = true});
-    ExactGeometry reference(s, m, ExactGeometryOptions{.analytic_projections = false});
+    ExactGeometry reference(s, m, ExactGeometryOptions{.analytic_projections = false, .nearest_first = false});
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> unit(0, 1);
     const Vec3 lo = m.bbox.min().array() - 0.1 * m.diagonal, span = m.bbox.sizes().array() + 0.2 * m.diagonal;
@@ -342,6 +342,68 @@ TEST(Geometry, ClosedFormProjectionsAgreeWithExtrema) {
   EXPECT_GT(curved_faces, 10);
   EXPECT_GT(edges_checked, 100);
   EXPECT_GT(near_range, 1000);
+}
+
+// A free-form face is projected from the nearest point of its sample grid first, and through
+// every extremum only where that foot falls outside the face: both give one answer (to the
+// Newton iterations' last digits) on points all over the bounding box and just inside the
+// faces: the twisted face of the flipping prism, and copies of built-ins with every face stored
+// as a B-spline (trimmed ones among them: the plate's holes). From the nearest foot of a nearby
+// point, the local search finds that answer too.
+TEST(Geometry, NearestFirstAgreesWithEveryExtremum) {
+  std::vector<std::pair<std::string, bool>> inputs = {{"builtin:flip_prism", false}};
+  for (const char* b : {"builtin:plate_holes", "builtin:block_hole", "builtin:plate_cyl_boss", "builtin:l_bracket"})
+    inputs.emplace_back(b, true);
+  int compared = 0, local = 0, faces = 0;
+  for (const auto& [input, bsplines] : inputs) {
+    SCOPED_TRACE(input);
+    const Solid s = bsplines ? transformed(load_solid(input), Transform{.bsplines = true}) : load_solid(input);
+    const BoundaryModel m = build_boundary_model(s);
+    ExactGeometry fast(s, m, ExactGeometryOptions{.nearest_first = true});
+    ExactGeometry reference(s, m, ExactGeometryOptions{.nearest_first = false});
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const Vec3 lo = m.bbox.min().array() - 0.1 * m.diagonal, span = m.bbox.sizes().array() + 0.2 * m.diagonal;
+    auto expect_same = [&](FaceId f, const Vec3& p) {
+      const auto a = fast.project_to_face(f, p), b = reference.project_to_face(f, p);
+      ++compared;
+      ASSERT_EQ(a.has_value(), b.has_value()) << "face " << f.index() << " at " << p.transpose();
+      if (!a) return;
+      EXPECT_NEAR(a->distance, b->distance, 1e-12 * m.diagonal) << "face " << f.index() << " at " << p.transpose();
+      EXPECT_LT((a->point - b->point).norm(), 1e-9 * m.diagonal) << "face " << f.index() << " at " << p.transpose();
+      EXPECT_EQ(a->behind, b->behind);
+    };
+    for (size_t fi = 0; fi < m.faces.size(); ++fi) {
+      const FaceId f(static_cast<int>(fi));
+      if (!fast.has_local_search(f)) continue;
+      ++faces;
+      for (int k = 0; k < 200; ++k) expect_same(f, lo + Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(span));
+      for (size_t t = 0, near = 0; t < m.mesh.triangles.size() && near < 300; ++t) {
+        if (m.mesh.triangle_face[t] != f) continue;
+        for (int corner = 0; corner < 3; ++corner, ++near) {
+          const Vec3 node = m.mesh.points[m.mesh.triangles[t][corner]];
+          const Vec3 n = reference.face_normal(f, node);
+          for (double depth : {1e-4, 1e-2, 0.2}) expect_same(f, node - depth * m.diagonal * n);
+          // The local search from the foot of a point 1e-3 of the diagonal away.
+          const Vec3 p = node - 0.05 * m.diagonal * n, q = p + 1e-3 * m.diagonal * Vec3(0.6, -0.48, 0.64);
+          const auto start = reference.project_to_face(f, q), want = reference.project_to_face(f, p);
+          // Only a start in the answer's basin: the distance is 1-Lipschitz, so the nearest
+          // foot's distance moved by at most 1e-3 (a foot farther is another critical point,
+          // from which the local search rightly stays there).
+          if (!start || !want || std::abs(start->distance - want->distance) > 1.001e-3 * m.diagonal) continue;
+          const auto got = fast.project_to_face_from(f, p, start->uv);
+          if (!got) continue;  // allowed: the caller then searches globally
+          ++local;
+          EXPECT_NEAR(got->distance, want->distance, 1e-12 * m.diagonal) << "face " << f.index() << " at " << p.transpose();
+          EXPECT_LT((got->point - want->point).norm(), 1e-9 * m.diagonal) << "face " << f.index();
+        }
+      }
+    }
+  }
+  std::cout << faces << " free-form faces, " << compared << " projections, " << local << " local searches\n";
+  EXPECT_GE(faces, 20);
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(local, 1000);
 }
 
 TEST(Geometry, BadInputGivesOneClearLine) {
