@@ -203,9 +203,13 @@ TEST(Geometry, PolygonClassifierAgreesWithOpenCascade) {
                                      "builtin:plate_boss"};
   for (const auto& m : test::hexme_generic()) inputs.push_back(m);
   for (const auto& m : test::hexme_degenerate()) inputs.push_back(m);
+  // B-spline copies: every pcurve a B-spline, decided through its lens next to the border.
+  for (const char* b : {"builtin:plate_holes", "builtin:block_hole", "builtin:plate_cyl_boss"})
+    inputs.push_back(std::string("bsplines:") + b);
   for (const auto& input : inputs) {
     SCOPED_TRACE(input);
-    const Solid s = load_solid(input);
+    const bool bsplines = input.rfind("bsplines:", 0) == 0;
+    const Solid s = bsplines ? transformed(load_solid(input.substr(9)), Transform{.bsplines = true}) : load_solid(input);
     const BoundaryModel m = build_boundary_model(s);
     ExactGeometry fast(s, m), reference(s, m, ExactGeometryOptions{.polygon_classifier = false});
     std::mt19937 rng(7);
